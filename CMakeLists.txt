@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because find_package(HDF5 COMPONENTS C CXX) needs it.
+project(tkasim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TKASIM_WERROR "Treat warnings as errors (on under CI)" OFF)
+option(TKASIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TKASIM_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(TKASIM_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(TKASIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(GTest REQUIRED)
+if(TKASIM_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+# SUNDIALS CVODE (BDF integrator); Debian's package config drags in MPI/PETSc, so link the
+# two serial libraries directly.
+find_path(SUNDIALS_INCLUDE_DIR cvode/cvode.h REQUIRED)
+find_library(SUNDIALS_CVODE_LIB sundials_cvode REQUIRED)
+find_library(SUNDIALS_NVECSERIAL_LIB sundials_nvecserial REQUIRED)
+add_library(tkasim_sundials INTERFACE)
+target_include_directories(tkasim_sundials INTERFACE ${SUNDIALS_INCLUDE_DIR})
+target_link_libraries(tkasim_sundials INTERFACE ${SUNDIALS_CVODE_LIB} ${SUNDIALS_NVECSERIAL_LIB})
+
+# Engine version and git commit, recorded in every result file.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE TKASIM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT TKASIM_GIT_COMMIT)
+  set(TKASIM_GIT_COMMIT "unknown")
+endif()
+
+# Tests and examples read the shared implant data from here.
+set(TKASIM_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared data folder")
+
+include(cmake/tkasim_helpers.cmake)
+enable_testing()
+
+add_subdirectory(engine)
+add_subdirectory(study)
+add_subdirectory(tests)

@@ -1,0 +1,21 @@
+# tkasim_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable registered with ctest.
+function(tkasim_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    TKASIM_SHARED_DATA_DIR="${TKASIM_SHARED_DATA_DIR}"
+    TKASIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    TKASIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# tkasim_add_benchmark(NAME SOURCES... [LIBS ...]): one Google Benchmark program (not a test).
+function(tkasim_add_benchmark name)
+  if(NOT TKASIM_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark)
+endfunction()

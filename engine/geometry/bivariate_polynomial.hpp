@@ -1,0 +1,40 @@
+// Bivariate polynomial of total degree n in normalised coordinates:
+//   h(u, v) = sum_{i+j<=n} c_ij s^i t^j,   s = (u - u0) / su,   t = (v - v0) / sv,
+// with the centre (u0, v0) and scales (su, sv) chosen by the fit for conditioning.
+// u, v and h are lengths [m]; the gradient is dimensionless (dh/du, dh/dv).
+// Coefficients are stored in the order (i, j) = (0,0), (0,1), ..., (0,n), (1,0), ..., (n,0).
+#pragma once
+
+#include <vector>
+
+#include "engine/common/pose.hpp"
+
+namespace tkasim {
+
+class BivariatePolynomial {
+ public:
+  BivariatePolynomial() = default;
+  // Throws InputError when the coefficient count does not match the degree or a scale is <= 0.
+  BivariatePolynomial(int degree, std::vector<double> coefficients, Vec2 centre = Vec2::Zero(),
+                      Vec2 scale = Vec2::Ones());
+
+  // Number of coefficients of a polynomial of total degree n: (n+1)(n+2)/2.
+  static int coefficientCount(int degree) { return (degree + 1) * (degree + 2) / 2; }
+
+  int degree() const { return degree_; }
+  const std::vector<double>& coefficients() const { return coefficients_; }
+  const Vec2& centre() const { return centre_; }
+  const Vec2& scale() const { return scale_; }
+
+  double calcValue(double u, double v) const;
+  // Value and gradient (dh/du, dh/dv) in one pass.
+  double calcValueAndGradient(double u, double v, Vec2& gradient) const;
+
+ private:
+  int degree_ = 0;
+  std::vector<double> coefficients_{0.0};
+  Vec2 centre_ = Vec2::Zero();
+  Vec2 scale_ = Vec2::Ones();
+};
+
+}  // namespace tkasim

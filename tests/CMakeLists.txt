@@ -1,0 +1,3 @@
+add_subdirectory(engine)
+add_subdirectory(study)
+add_subdirectory(bench)

@@ -1,0 +1,1 @@
+# benchmarks (Google Benchmark programs, not tests)

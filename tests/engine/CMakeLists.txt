@@ -1,0 +1,7 @@
+# One .cmake file per area, each owned with the engine folder it tests.
+include(geometry.cmake)
+include(contact.cmake)
+include(mesh.cmake)
+include(dynamics.cmake)
+include(model.cmake)
+include(sim.cmake)
