@@ -7,6 +7,6 @@ target_link_libraries(tkasim_engine PUBLIC Eigen3::Eigen tomlplusplus::tomlplusp
 target_compile_definitions(tkasim_engine PUBLIC
   TKASIM_VERSION="${PROJECT_VERSION}" TKASIM_GIT_COMMIT="${TKASIM_GIT_COMMIT}")
 
-foreach(dir common geometry contact mesh dynamics model sim)
+foreach(dir common geometry contact mesh design dynamics model sim)
   add_subdirectory(${dir})
 endforeach()

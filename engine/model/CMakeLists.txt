@@ -1,1 +1,7 @@
-# sources of engine/model
+target_sources(tkasim_engine PRIVATE
+  knee_model.cpp
+  ligament.cpp
+  model_config.cpp
+  model_defaults.cpp
+  model_registry.cpp
+)

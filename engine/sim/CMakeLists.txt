@@ -1,1 +1,8 @@
-# sources of engine/sim
+target_sources(tkasim_engine PRIVATE
+  activity.cpp
+  initial_pose.cpp
+  knee_measures.cpp
+  knee_system.cpp
+  run_result.cpp
+  simulate.cpp
+)

@@ -1,0 +1,1 @@
+target_sources(tkasim_engine PRIVATE implant_generator.cpp)

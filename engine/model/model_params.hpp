@@ -1,0 +1,224 @@
+// Parameter structs of a model, in file units (mm, degrees, N, s, MPa) as named by each field's
+// suffix; KneeModel converts them to SI once. Defaults: a posterior-stabilised fixed-bearing
+// design and a 75 kg, 1.75 m subject doing a deep knee bend (MODEL.md section 9).
+// Every field's key path, unit, range and documentation live in model_registry.cpp, which is
+// what parses, validates and prints model files (`tkasim defaults`).
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tkasim {
+
+using Vec3mm = std::array<double, 3>;
+
+struct CondyleParams {
+  double ml_mm = 0;                 // ML position of the distal low point in F
+  double distal_radius_mm = 38.8;   // sagittal radius from the anterior end to the 1st transition
+  double mid_radius_mm = 27.2;
+  double posterior_radius_mm = 17.9;
+  double distal_mid_transition_deg = 15;
+  double mid_posterior_transition_deg = 80;
+  double coronal_radius_mm = 35;
+  double width_mm = 24;             // ML width of the articulating band
+  double anterior_extent_deg = -10; // sagittal profile angle where the cloud starts
+  double posterior_extent_deg = 140;
+};
+
+struct FemurParams {
+  CondyleParams medial{.ml_mm = -25.5};
+  CondyleParams lateral{.ml_mm = 25.5};
+  double cloud_spacing_mm = 1.6;  // point spacing of the condyle, cam and patella clouds
+};
+
+struct PlateauParams {
+  double dwell_ap_mm = -2;
+  double dwell_ml_mm = 0;
+  double sagittal_conformity = 0.669;  // femoral distal radius / plateau sagittal radius (0 = flat)
+  double coronal_conformity = 0.6;     // femoral coronal radius / plateau coronal radius (0 = flat)
+  double anterior_lip_mm = 3.6;        // height of the anterior edge above the dwell point
+  double posterior_lip_mm = 3.6;       // height of the posterior edge above the dwell point
+  double length_ap_mm = 44;
+  double width_ml_mm = 30;
+};
+
+struct InsertParams {
+  std::string bearing = "fixed";  // "fixed" or "mobile" (rotating platform)
+  PlateauParams medial{.dwell_ml_mm = -25.5};
+  PlateauParams lateral{.dwell_ml_mm = 25.5};
+  double tilt_deg = 0;             // posterior slope of the plateaus relative to the tray
+  double ml_offset_mm = 0;         // shifts both plateaus medial(-)/lateral(+)
+  double pivot_ap_mm = 0;          // rotating-platform pivot position in T
+  double pivot_ml_mm = 0;
+  double rotation_friction_Nmm_s = 50;  // mu_rot: torque -mu_rot * omega [N mm s/rad]
+  double mass_g = 60;
+  int fit_degree = 6;
+};
+
+// A post face (on the insert) and the cam bar (on the femur) that meets it.
+struct CamPostParams {
+  bool enabled = true;
+  double post_ap_mm = -5;        // AP position of the post face in the insert frame
+  double post_ml_mm = 0;
+  double post_height_mm = 22;    // top of the face above the dwell level
+  double post_base_mm = 2;       // bottom of the face
+  double post_width_mm = 16;
+  double post_rotation_deg = 0;  // about the tibial axis (+ internal)
+  double post_profile_radius_mm = 40;  // ML convexity of the face (0 = flat)
+  double cam_ap_mm = -20;        // cam bar centre in F
+  double cam_height_mm = 33;
+  double cam_ml_mm = 0;
+  double cam_radius_mm = 6;
+  double cam_width_mm = 16;
+};
+
+struct TrochleaParams {
+  double groove_radius_mm = 30;  // sagittal radius of the groove bottom about its centre
+  double centre_ap_mm = 0;       // centre of that arc in F
+  double centre_height_mm = 30;
+  double depth_mm = 6;           // facet height above the groove bottom at half width
+  double width_mm = 36;
+  double superior_ml_shift_mm = 0;       // ML shift of the superior end of the groove (+ lateral)
+  double inferior_rotation_deg = 0;      // internal rotation of the inferior part
+  double extent_deg = 45;        // half-angle of the groove arc around the trochlear axis
+};
+
+struct PatellaParams {
+  double dome_radius_mm = 19.1;
+  double diameter_mm = 38.1;
+  double dome_height_mm = 9.5;
+  double mass_g = 50;
+};
+
+struct DesignParams {
+  FemurParams femur;
+  InsertParams insert;
+  CamPostParams posterior_cam;  // PS
+  CamPostParams anterior_cam{.enabled = false, .post_ap_mm = 12, .post_height_mm = 14,
+                             .post_rotation_deg = 0, .cam_ap_mm = 22, .cam_height_mm = 8};
+  TrochleaParams trochlea;
+  PatellaParams patella;
+};
+
+struct SubjectParams {
+  double body_mass_kg = 75;
+  double height_mm = 1750;
+  double hip_ml_stiffness_N_per_mm = 5;   // spring standing for the other leg
+  double hip_ml_damping_Ns_per_mm = 0.5;
+  double leg_share = 0.5;                 // share of the weight above the knee each leg carries
+};
+
+struct BundleParams {
+  Vec3mm origin_mm{};     // on the origin body (femur or patella), its frame
+  Vec3mm insertion_mm{};  // on the insertion body (tibia or patella)
+  double stiffness_N = 0; // k per unit strain
+};
+
+struct LigamentParams {
+  bool enabled = true;
+  std::string origin_body = "femur";
+  std::string insertion_body = "tibia";
+  std::vector<BundleParams> bundles;
+  double transition_strain = 0.06;
+  double damping_Ns = 3;           // c in F_d = c * d(eps)/dt, while stretched and lengthening
+  double reference_strain = 0;     // strain at the starting pose
+  bool wrap = false;               // wraps over the tibial wrap sphere (superficial MCL)
+  std::string source;              // where the defaults come from
+};
+
+struct WrapSphereParams {
+  Vec3mm centre_mm{-3.0, -9.2, -29.7};  // on the tibia, T frame (dm.osim Med_Lig_r)
+  double radius_mm = 19;
+};
+
+struct MuscleParams {
+  Vec3mm origin_mm{};
+  Vec3mm insertion_mm{};  // on the patella (quadriceps) or tibia (hamstrings)
+  double max_force_N = 0;
+};
+
+struct MusclesParams {
+  MuscleParams vm{{10, 180, -15}, {3, 18, -8}, 1444};
+  MuscleParams vl{{8, 240, 20}, {3, 18, 8}, 2255};
+  MuscleParams rf_vi{{15, 300, 0}, {3, 20, 0}, 1873};
+  MuscleParams hamstrings{{-30, 350, 0}, {-25, -40, 0}, 2802};
+  Vec3mm wrap_point_mm{32, 45, 0};  // on the femur: quadriceps path over the distal femur
+  double wrap_onset_deg = 60;
+  double wrap_blend_deg = 10;
+  double hamstrings_force_N = 100;  // constant force
+  double quadriceps_max_force_N = 5572;
+};
+
+struct ControllerParams {
+  double kp_N_s_per_deg = 40;      // on flexion speed error
+  double ki_N_per_deg = 400;       // on its integral (the flexion angle error)
+  double kd_N_s2_per_deg = 0.5;    // on its derivative (filtered)
+  double derivative_filter_s = 0.01;
+  double vm_share_gain_per_mm_s = 0.5;  // VM share rate per mm of patellar ML drift
+  double vm_share_initial = 0.4;
+  double saturation_time_limit_s = 1.0;  // stop when capped this long
+};
+
+struct ContactPairParams {
+  bool enabled = true;
+  std::string cloud;    // name of a cloud (see the geometry section)
+  std::string surface;  // name of a surface
+  std::string law = "elastic_foundation";  // or "power_law"
+  double youngs_modulus_MPa = 46.3;
+  double poissons_ratio = 0.46;
+  double thickness_mm = 5;
+  double power_stiffness_MPa = 10;  // pressure at 1 mm penetration (power law)
+  double power_exponent = 1;
+  double damping_s_per_m = 20;
+  double friction = 0.04;
+  double slip_velocity_mm_s = 5;
+  double active_from_flexion_deg = -90;  // pair counts only between these flexion angles
+  double active_to_flexion_deg = 180;
+};
+
+struct ActivityParams {
+  std::string kind = "deep_knee_bend";  // deep_knee_bend, rise, loops
+  double start_flexion_deg = 5;
+  double end_flexion_deg = 120;
+  double duration_s = 6;
+  double settle_s = 0.5;             // hold at the start flexion before the activity
+  double loop_flexion_deg = 35;      // loops: the settling loop bends to this first
+  int loops = 1;
+  double shank_lean_ratio = 0.5;     // tibia forward lean = ratio * desired flexion
+  double subtalar_deg = 0;           // constant subtalar (inversion) rotation of the tibia
+  double tibial_rotation_deg = 0;    // constant internal rotation of the tibia about its axis
+};
+
+struct IntegratorParams {
+  std::string method = "cvode_bdf";  // or "dopri45"
+  double rel_tol = 1e-4;
+  double abs_tol_mm = 1e-4;
+  double max_step_s = 5e-3;
+};
+
+struct OutputParams {
+  double sample_rate_Hz = 100;
+};
+
+struct ModelParams {
+  std::string name = "default_ps_fb";
+  std::string ligament_set = "ps";  // default ligaments: "ps" (no cruciates) or "pcr" (with PCL)
+  DesignParams design;
+  SubjectParams subject;
+  std::map<std::string, LigamentParams> ligaments;
+  WrapSphereParams mcl_wrap;
+  MusclesParams muscles;
+  ControllerParams controller;
+  std::map<std::string, ContactPairParams> contact;
+  ActivityParams activity;
+  IntegratorParams integrator;
+  OutputParams output;
+};
+
+// The default ligament set for a design: "ps" (no cruciates), "pcr" (with PCL).
+std::map<std::string, LigamentParams> defaultLigaments(const std::string& set);
+std::map<std::string, ContactPairParams> defaultContactPairs();
+
+}  // namespace tkasim

@@ -1,0 +1,32 @@
+// Measures of one snapshot as output channels (results/README.md lists them): condyle lowest
+// points, joint angles with the fluoroscopy sign conventions, forces, patellar kinematics.
+// Lowest point of a parametric condyle (smooth, not a cloud point): the point of the swept
+// surface whose outward normal is -y of T, i.e. n_F = R_TF^T (0, -1, 0); with
+// sin psi = n_F.z and n(phi) = (n_F.x, n_F.y) / cos psi it is
+// p_F = c_k + R_k n(phi) + (0, 0, ml) - R_c (n(phi), 0) + R_c n_F.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/sim/knee_system.hpp"
+#include "engine/sim/run_result.hpp"
+
+namespace tkasim {
+
+class KneeMeasures {
+ public:
+  explicit KneeMeasures(const KneeModel& model);
+  // Appends one sample of every channel.
+  void record(const KneeSnapshot& snapshot);
+  std::vector<Channel> takeChannels() { return std::move(channels_); }
+  // Lowest point of a condyle in T [m] (0 = medial, 1 = lateral).
+  Vec3 calcLowestPoint_T(const KneeSnapshot& s, int side) const;
+
+ private:
+  std::size_t add(const std::string& name, const std::string& unit, const std::string& description);
+  const KneeModel& model_;
+  std::vector<Channel> channels_;
+};
+
+}  // namespace tkasim

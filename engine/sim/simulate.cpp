@@ -1,0 +1,147 @@
+#include "engine/sim/simulate.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "engine/common/input_error.hpp"
+#include "engine/common/units.hpp"
+#include "engine/dynamics/integrator.hpp"
+#include "engine/sim/initial_pose.hpp"
+#include "engine/sim/knee_measures.hpp"
+
+namespace tkasim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Absolute tolerances per state: positions abs_tol, angles abs_tol per metre, velocities x100.
+Eigen::VectorXd absoluteTolerances(const IntegratorParams& p) {
+  const double pos = p.abs_tol_mm * units::kMm;
+  Eigen::VectorXd tol(kStateSize);
+  for (int body : {kFemurState, kPatellaState}) {
+    tol.segment<3>(body).setConstant(pos);
+    tol.segment<4>(body + 3).setConstant(pos);
+    tol.segment<3>(body + 7).setConstant(100 * pos);
+    tol.segment<3>(body + 10).setConstant(100 * pos);
+  }
+  tol(kInsertState) = pos;
+  tol(kInsertState + 1) = 100 * pos;
+  tol(kControlState) = 1e3 * pos;      // N
+  tol(kControlState + 1) = 100 * pos;  // rad/s
+  tol(kControlState + 2) = pos;
+  return tol;
+}
+
+// Why the run cannot go on at this snapshot, or empty.
+std::pair<RunStatus, std::string> checkSnapshot(const KneeModel& m, const KneeSnapshot& s,
+                                                const KneeMeasures& measures) {
+  for (int side = 0; side < 2; ++side) {
+    const Vec3 low = measures.calcLowestPoint_T(s, side);
+    const std::string name = side == 0 ? "insert.medial_plateau" : "insert.lateral_plateau";
+    const HeightSurface* surface = m.geometry.findSurface(name);
+    if (!surface) continue;
+    const Vec3 p_S = surface->X_BS().inverse() * (s.tibia.X_WB.inverse() * s.insert.X_WB * low);
+    // the insert frame is used directly for fixed bearings; mobile bearings rotate with it
+    if (!surface->hull().contains(Vec2(p_S.x(), p_S.z()), 0.003))
+      return {RunStatus::FemurOffInsert,
+              std::string(side == 0 ? "medial" : "lateral") + " condyle's lowest point left its plateau at t = " +
+                  std::to_string(s.t) + " s"};
+    if (p_S.y() - surface->calcHeight(p_S.x(), p_S.z()) > 0.015)
+      return {RunStatus::FemurOffInsert, "the femur separated from the insert by more than 15 mm at t = " +
+                                             std::to_string(s.t) + " s"};
+  }
+  return {RunStatus::Completed, {}};
+}
+
+}  // namespace
+
+RunResult simulate(const ModelConfig& config, const RunOptions& options) {
+  const auto wallStart = Clock::now();
+  RunResult result;
+  KneeModel model;
+  try {
+    model = KneeModel::build(config);
+  } catch (const InputError& e) {
+    result.status = RunStatus::InputRejected;
+    result.message = e.what();
+    return result;
+  }
+  result.body_weight_N = model.body_weight;
+  const Activity activity(config.activity, model.ankle_T);
+  KneeSystem system(model, activity);
+  InitialPose pose = findInitialPose(system);
+  Eigen::VectorXd y = pose.y;
+
+  IntegratorOptions opts;
+  opts.rel_tol = config.integrator.rel_tol;
+  opts.abs_tol_per_state = absoluteTolerances(config.integrator);
+  opts.max_step = config.integrator.max_step_s;
+  opts.initial_step = 1e-5;
+  std::unique_ptr<Integrator> integrator =
+      makeIntegrator(parseIntegratorKind(config.integrator.method), system, opts);
+  const double t0 = activity.startTime(), t1 = activity.endTime();
+  integrator->reset(t0, y);
+
+  KneeMeasures measures(model);
+  KneeSnapshot snap;
+  Eigen::VectorXd ydot(kStateSize);
+  const double dt = 1.0 / config.output.sample_rate_Hz;
+  const long nSamples = static_cast<long>(std::floor((t1 - t0) / dt + 1e-9)) + 1;
+  double saturatedSince = NAN, contactSeconds = 0;
+  long contactEvaluations = 0;
+  for (long k = 0; k < nSamples; ++k) {
+    const double t = std::min(t1, t0 + k * dt);
+    if (k > 0) {
+      const AdvanceResult r = integrator->advanceTo(t, y);
+      if (!r.ok) {
+        result.status = y.allFinite() ? RunStatus::Diverged : RunStatus::NotANumber;
+        result.message = "integration stopped at t = " + std::to_string(integrator->time()) + " s: " + r.message;
+        break;
+      }
+    }
+    if (!y.allFinite() || !system.evaluate(t, y.data(), ydot.data(), &snap)) {
+      result.status = RunStatus::NotANumber;
+      result.message = "the state or its derivative is not finite at t = " + std::to_string(t) + " s";
+      break;
+    }
+    contactSeconds += snap.contact_seconds;
+    ++contactEvaluations;
+    measures.record(snap);
+    result.end_time_s = t;
+    const auto [status, why] = checkSnapshot(model, snap, measures);
+    if (status != RunStatus::Completed) {
+      result.status = status;
+      result.message = why;
+      break;
+    }
+    if (snap.quad_saturated) {
+      if (std::isnan(saturatedSince)) saturatedSince = t;
+      if (t - saturatedSince > model.saturation_time_limit) {
+        result.status = RunStatus::ControllerSaturated;
+        result.message = "the quadriceps force stayed at its cap from t = " + std::to_string(saturatedSince) + " s";
+        break;
+      }
+    } else {
+      saturatedSince = NAN;
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - wallStart).count();
+    if (options.wall_time_limit_s > 0 && wall > options.wall_time_limit_s) {
+      result.status = RunStatus::WallTimeLimit;
+      result.message = "wall-time limit of " + std::to_string(options.wall_time_limit_s) + " s reached at t = " + std::to_string(t) + " s";
+      break;
+    }
+  }
+  result.channels = measures.takeChannels();
+  const IntegratorStats& st = integrator->stats();
+  result.stats.rhs_evaluations = st.rhs_evaluations;
+  result.stats.steps = st.steps;
+  result.stats.rejected_steps = st.rejected_steps;
+  result.stats.wall_time_s = std::chrono::duration<double>(Clock::now() - wallStart).count();
+  // contact share: time per sampled evaluation's contact part times all evaluations
+  if (contactEvaluations > 0 && result.stats.wall_time_s > 0)
+    result.stats.contact_time_share = std::min(
+        1.0, contactSeconds / contactEvaluations * static_cast<double>(st.rhs_evaluations) / result.stats.wall_time_s);
+  return result;
+}
+
+}  // namespace tkasim
