@@ -21,14 +21,14 @@
 namespace tkasim {
 
 struct ContactSummary {
-  Vec3 force_W = Vec3::Zero();     // total force on the cloud's body [N], in W
-  Vec3 force_S = Vec3::Zero();     // the same in the surface frame [N]
-  double normal_force = 0.0;       // sum of |normal force| [N]
-  Vec3 cop_S = Vec3::Zero();       // centre of pressure on the surface, in S [m] (0 if no contact)
-  double area = 0.0;               // sum of the areas of points in contact [m^2]
-  double max_penetration = 0.0;    // [m]
+  Vec3 force_W = Vec3::Zero();   // total force on the cloud's body [N], in W
+  Vec3 force_S = Vec3::Zero();   // the same in the surface frame [N]
+  double normal_force = 0.0;     // sum of |normal force| [N]
+  Vec3 cop_S = Vec3::Zero();     // centre of pressure on the surface, in S [m] (0 if no contact)
+  double area = 0.0;             // sum of the areas of points in contact [m^2]
+  double max_penetration = 0.0;  // [m]
   int points_in_contact = 0;
-  double elastic_energy = 0.0;     // U = sum A integral p dd [J]
+  double elastic_energy = 0.0;  // U = sum A integral p dd [J]
 };
 
 struct ContactPairResult {

@@ -3,8 +3,12 @@
 // with the centre (u0, v0) and scales (su, sv) chosen by the fit for conditioning.
 // u, v and h are lengths [m]; the gradient is dimensionless (dh/du, dh/dv).
 // Coefficients are stored in the order (i, j) = (0,0), (0,1), ..., (0,n), (1,0), ..., (n,0).
+// Evaluation is Horner's scheme in t inside Horner's scheme in s; the gradient is
+//   dh/du = (dh/ds) / su,   dh/dv = (dh/dt) / sv.
+// Valid for degree 0..12; the constructor rejects anything else (InputError).
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "engine/common/pose.hpp"
@@ -29,6 +33,12 @@ class BivariatePolynomial {
   double calcValue(double u, double v) const;
   // Value and gradient (dh/du, dh/dv) in one pass.
   double calcValueAndGradient(double u, double v, Vec2& gradient) const;
+  // The same for a batch of points: h[k], h_u[k], h_v[k] at (u[k], v[k]) for k < u.size(); all
+  // spans have the same size. Bit-for-bit the arithmetic of calcValueAndGradient, done four
+  // points at a time so that the compiler can vectorise it (the contact hot path).
+  void calcValuesAndGradients(std::span<const double> u, std::span<const double> v,
+                              std::span<double> h, std::span<double> h_u,
+                              std::span<double> h_v) const;
 
  private:
   int degree_ = 0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "engine/common/input_error.hpp"
 
@@ -24,7 +25,8 @@ ConvexHull ConvexHull::fromPoints(const std::vector<Vec2>& input) {
   throwUnless(!input.empty(), "convex hull of an empty point set");
   std::vector<Vec2> pts = input;
   for (const Vec2& p : pts)
-    throwUnless(std::isfinite(p.x()) && std::isfinite(p.y()), "convex hull input point is not finite");
+    throwUnless(std::isfinite(p.x()) && std::isfinite(p.y()),
+                "convex hull input point is not finite");
   std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
@@ -52,6 +54,9 @@ ConvexHull ConvexHull::fromPoints(const std::vector<Vec2>& input) {
 
 ConvexHull ConvexHull::fromPolygon(const std::vector<Vec2>& vertices) {
   throwUnless(!vertices.empty(), "hull polygon is empty");
+  for (std::size_t i = 0; i < vertices.size(); ++i)
+    throwUnless(vertices[i].allFinite(),
+                "hull polygon vertex " + std::to_string(i) + " is not finite");
   ConvexHull hull;
   hull.vertices_ = vertices;
   const std::size_t n = vertices.size();

@@ -2,14 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "engine/common/input_error.hpp"
 
 namespace tkasim {
 namespace {
-// Upper bound of h over the hull: the maximum over a fine grid of the hull's box plus the
-// hull vertices, padded by the grid's possible miss (|grad h| * half a cell) and 1 um.
-double calcHeightBound(const BivariatePolynomial& h, const ConvexHull& hull) {
+constexpr double kRoundingPad = 1e-9;  // [m] added to every bound for rounding
+constexpr double kHullMargin = 1e-12;  // [m] margin of the cell-versus-hull classification
+constexpr double kHullTol = 1e-9;      // [m] tolerance of ConvexHull::contains's default
+
+// Upper bound of h over a degenerate hull (a point or a segment): the maximum over a fine grid
+// of the hull's box plus the hull vertices, padded by the grid's possible miss (|grad h| * half
+// a cell) and 1 um.
+double calcSampledHeightBound(const BivariatePolynomial& h, const ConvexHull& hull) {
   const Vec2 lo = hull.calcMin(), hi = hull.calcMax();
   constexpr int kGrid = 64;
   double bound = -INFINITY, maxSlope = 0.0;
@@ -26,6 +32,35 @@ double calcHeightBound(const BivariatePolynomial& h, const ConvexHull& hull) {
   for (const Vec2& v : hull.vertices()) bound = std::max(bound, h.calcValue(v.x(), v.y()));
   return bound + maxSlope * 0.5 * cell.norm() + 1e-6;
 }
+
+// Taylor coefficients a_kl of h about the normalised point (s0, t0), in the same (k, l) order
+// as the polynomial's: h(s0 + ds, t0 + dt) = sum a_kl ds^k dt^l exactly, with
+//   a_kl = sum_{i >= k, j >= l} c_ij C(i, k) C(j, l) s0^(i-k) t0^(j-l).
+std::vector<double> calcTaylorCoefficients(const BivariatePolynomial& h, double s0, double t0) {
+  const int n = h.degree();
+  const std::vector<double>& c = h.coefficients();
+  auto index = [n](int i, int j) { return i * (n + 1) - i * (i - 1) / 2 + j; };
+  auto binomial = [](int m, int k) {
+    double b = 1.0;
+    for (int q = 1; q <= k; ++q) b = b * (m - k + q) / q;
+    return b;
+  };
+  std::vector<double> s0pow(n + 1, 1.0), t0pow(n + 1, 1.0);
+  for (int q = 1; q <= n; ++q) s0pow[q] = s0pow[q - 1] * s0, t0pow[q] = t0pow[q - 1] * t0;
+  std::vector<double> a(c.size(), 0.0);
+  for (int k = 0; k <= n; ++k) {
+    for (int l = 0; k + l <= n; ++l) {
+      double sum = 0.0;
+      for (int i = k; i <= n; ++i) {
+        for (int j = l; i + j <= n; ++j) {
+          sum += c[index(i, j)] * binomial(i, k) * binomial(j, l) * s0pow[i - k] * t0pow[j - l];
+        }
+      }
+      a[index(k, l)] = sum;
+    }
+  }
+  return a;
+}
 }  // namespace
 
 HeightSurface::HeightSurface(std::string name, std::string body, Pose X_BS,
@@ -36,7 +71,75 @@ HeightSurface::HeightSurface(std::string name, std::string body, Pose X_BS,
       height_(std::move(height)),
       hull_(std::move(hull)) {
   throwUnless(!hull_.vertices().empty(), "surface '" + name_ + "' has an empty hull");
-  heightBound_ = calcHeightBound(height_, hull_);
+  const Vec2 extent = hull_.calcMax() - hull_.calcMin();
+  if (hull_.vertices().size() >= 3 && extent.x() > 0 && extent.y() > 0) {
+    buildBoundGrid();
+  } else {
+    heightBound_ = calcSampledHeightBound(height_, hull_);
+  }
+}
+
+void HeightSurface::buildBoundGrid() {
+  const int n = height_.degree();
+  const int cells = kBoundGridCells;
+  gridCells_ = cells;
+  gridLo_ = hull_.calcMin();
+  const Vec2 cellSize = (hull_.calcMax() - gridLo_) / cells;
+  gridInvCell_ = Vec2(1.0 / cellSize.x(), 1.0 / cellSize.y());
+  cells_.assign(static_cast<std::size_t>(cells) * cells, BoundCell{});
+
+  // Inward edge normals and offsets, as ConvexHull builds them: inside iff n . p >= c - tol.
+  const std::vector<Vec2>& hv = hull_.vertices();
+  std::vector<Vec2> normals;
+  std::vector<double> offsets;
+  for (std::size_t e = 0; e < hv.size(); ++e) {
+    const Vec2 dir = (hv[(e + 1) % hv.size()] - hv[e]).normalized();
+    normals.emplace_back(-dir.y(), dir.x());
+    offsets.push_back(normals.back().dot(hv[e]));
+  }
+
+  const Vec2 centre = height_.centre(), scale = height_.scale();
+  const double ds = 0.5 * cellSize.x() / scale.x(), dt = 0.5 * cellSize.y() / scale.y();
+  heightBound_ = -INFINITY;
+  for (int i = 0; i < cells; ++i) {
+    for (int j = 0; j < cells; ++j) {
+      BoundCell& cell = cells_[i * cells + j];
+      const Vec2 lo = gridLo_ + Vec2(cellSize.x() * i, cellSize.y() * j);
+      const Vec2 hi = lo + cellSize;
+      const Vec2 corners[4] = {lo, Vec2(hi.x(), lo.y()), hi, Vec2(lo.x(), hi.y())};
+      bool outside = false;  // separated from the hull by one of its edges
+      for (std::size_t e = 0; e < normals.size() && !outside; ++e) {
+        double reach = -INFINITY;
+        for (const Vec2& p : corners) reach = std::max(reach, normals[e].dot(p));
+        outside = reach < offsets[e] - kHullTol - kHullMargin;
+      }
+      if (outside) {
+        cell.a = -std::numeric_limits<double>::infinity();
+        continue;
+      }
+      cell.inside_hull = true;
+      for (const Vec2& p : corners) cell.inside_hull &= hull_.contains(p, -kHullMargin);
+
+      const Vec2 mid = 0.5 * (lo + hi);
+      const double s0 = (mid.x() - centre.x()) / scale.x(), t0 = (mid.y() - centre.y()) / scale.y();
+      const std::vector<double> a = calcTaylorCoefficients(height_, s0, t0);
+      double remainder = 0.0;  // bound of the terms of order >= 2 over the cell
+      int q = 0;
+      for (int k = 0; k <= n; ++k) {
+        for (int l = 0; k + l <= n; ++l, ++q) {
+          if (k + l >= 2) remainder += std::abs(a[q]) * std::pow(ds, k) * std::pow(dt, l);
+        }
+      }
+      const double a00 = a[0];
+      const double a01 = n >= 1 ? a[1] : 0.0;      // (k, l) = (0, 1)
+      const double a10 = n >= 1 ? a[n + 1] : 0.0;  // (k, l) = (1, 0)
+      cell.b_u = a10 / scale.x();
+      cell.b_v = a01 / scale.y();
+      cell.a = a00 - cell.b_u * mid.x() - cell.b_v * mid.y() + remainder + kRoundingPad;
+      heightBound_ = std::max(
+          heightBound_, a00 + std::abs(a10) * ds + std::abs(a01) * dt + remainder + kRoundingPad);
+    }
+  }
 }
 
 double HeightSurface::calcHeightAndGradientNormal(double u, double v, Vec3& g_S) const {

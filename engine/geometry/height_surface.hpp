@@ -3,9 +3,20 @@
 // p_S = (u, y, v) lies below the surface by the penetration d = h(u, v) - y [m].
 // The outward normal is n_S = g / |g| with g = (-dh/du, 1, -dh/dv).
 // heightBound() is an upper bound of h over the hull [m], for cheap early rejection of points.
+//
+// Early-rejection grid (the contact hot path): the hull's bounding box is cut into
+// kBoundGridCells x kBoundGridCells cells. Over cell c (centre (uc, vc), half sizes (du, dv)),
+//   h(u, v) <= a + b_u u + b_v v,
+// the linear part of h's Taylor expansion about the centre plus the remainder bound
+// sum_{i+j>=2} |a_ij| (du/su)^i (dv/sv)^j of the exactly re-expanded polynomial (rigorous, up to
+// a 1 nm pad for rounding). Cells wholly outside the hull have a = -inf (every point rejected);
+// cells wholly inside it are flagged so that the hull test can be skipped. Both
+// classifications keep a 1e-12 m margin, so they agree with hull().contains(p) (tol 1e-9 m)
+// for every point of the cell. Degenerate hulls (a point or a segment) have no grid.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "engine/common/pose.hpp"
 #include "engine/geometry/bivariate_polynomial.hpp"
@@ -15,8 +26,19 @@ namespace tkasim {
 
 class HeightSurface {
  public:
+  static constexpr int kBoundGridCells = 32;  // cells per side of the early-rejection grid
+
+  // Bound of h over one cell of the early-rejection grid: h(u, v) <= a + b_u u + b_v v [m].
+  struct BoundCell {
+    double a = 0.0;            // [m]
+    double b_u = 0.0;          // [-]
+    double b_v = 0.0;          // [-]
+    bool inside_hull = false;  // every point of the cell is inside the hull
+  };
+
   HeightSurface() = default;
-  // Throws InputError for an empty hull. The height bound is found by sampling h over the hull.
+  // Throws InputError for an empty hull. The height bound is found from the grid (or, for a
+  // degenerate hull, by sampling h over it).
   HeightSurface(std::string name, std::string body, Pose X_BS, BivariatePolynomial height,
                 ConvexHull hull);
 
@@ -32,12 +54,26 @@ class HeightSurface {
   double calcHeightAndGradientNormal(double u, double v, Vec3& g_S) const;
   Vec3 calcUnitNormal(double u, double v) const;
 
+  // The grid cell that holds (u, v), or nullptr when (u, v) is outside the grid (or not finite)
+  // or the hull is degenerate; then only hull().contains and heightBound() apply.
+  const BoundCell* findBoundCell(double u, double v) const {
+    const double fu = (u - gridLo_.x()) * gridInvCell_.x();
+    const double fv = (v - gridLo_.y()) * gridInvCell_.y();
+    if (!(fu >= 0.0 && fu < gridCells_ && fv >= 0.0 && fv < gridCells_)) return nullptr;
+    return &cells_[static_cast<int>(fu) * gridCells_ + static_cast<int>(fv)];
+  }
+
  private:
+  void buildBoundGrid();
+
   std::string name_, body_;
   Pose X_BS_;
   BivariatePolynomial height_;
   ConvexHull hull_;
   double heightBound_ = 0.0;
+  int gridCells_ = 0;  // 0: no grid
+  Vec2 gridLo_ = Vec2::Zero(), gridInvCell_ = Vec2::Zero();
+  std::vector<BoundCell> cells_;  // cell (i, j) at i * gridCells_ + j, i along u
 };
 
 }  // namespace tkasim

@@ -7,7 +7,9 @@
 
 namespace tkasim {
 
-double PointCloud::calcTotalArea() const { return std::accumulate(area.begin(), area.end(), 0.0); }
+double PointCloud::calcTotalArea() const {
+  return std::accumulate(area.begin(), area.end(), 0.0);
+}
 
 void PointCloud::validate() const {
   throwUnless(!p_B.empty(), "point cloud '" + name + "' is empty");
@@ -17,9 +19,9 @@ void PointCloud::validate() const {
   for (std::size_t k = 0; k < p_B.size(); ++k) {
     throwUnless(p_B[k].allFinite(),
                 "point cloud '" + name + "': point " + std::to_string(k) + " is not finite");
-    throwUnless(std::isfinite(area[k]) && area[k] > 0,
-                "point cloud '" + name + "': area of point " + std::to_string(k) +
-                    " must be positive");
+    throwUnless(
+        std::isfinite(area[k]) && area[k] > 0,
+        "point cloud '" + name + "': area of point " + std::to_string(k) + " must be positive");
   }
 }
 

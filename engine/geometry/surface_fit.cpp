@@ -46,8 +46,8 @@ SurfaceFit fitSurface(const std::vector<Vec3>& samples, int degree) {
                                       std::to_string(qr.rank()) + " of " + std::to_string(nCoef) +
                                       "): too few distinct points or all on a curve");
   const Eigen::VectorXd c = qr.solve(b);
-  SurfaceFit fit{BivariatePolynomial(degree, std::vector<double>(c.data(), c.data() + nCoef),
-                                     centre, scale)};
+  SurfaceFit fit{
+      BivariatePolynomial(degree, std::vector<double>(c.data(), c.data() + nCoef), centre, scale)};
   double sum2 = 0.0;
   for (Eigen::Index k = 0; k < m; ++k) {
     const double r = std::abs((A.row(k) * c)(0) - b(k));

@@ -1,7 +1,7 @@
 // Least-squares fit of a bivariate polynomial h(u, v) of total degree n to scattered samples
 // (u_k, v_k, h_k) [m]: minimise sum_k (h(u_k, v_k) - h_k)^2. Coordinates are centred on their
-// bounding box and scaled by their half-range before the Vandermonde system is solved by column-pivoting
-// QR (Eigen), which keeps high degrees well conditioned.
+// bounding box and scaled by their half-range before the Vandermonde system is solved by
+// column-pivoting QR (Eigen), which keeps high degrees well conditioned.
 #pragma once
 
 #include <vector>

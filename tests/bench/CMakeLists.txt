@@ -1,1 +1,2 @@
 # benchmarks (Google Benchmark programs, not tests)
+tkasim_add_benchmark(contact_bench SOURCES contact_bench.cpp LIBS tkasim_engine tkasim_test_support)
