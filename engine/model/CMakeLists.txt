@@ -1,4 +1,5 @@
 target_sources(tkasim_engine PRIVATE
+  geometry_imports.cpp
   knee_model.cpp
   ligament.cpp
   model_config.cpp

@@ -1,9 +1,11 @@
 #include "engine/model/knee_model.hpp"
 
+#include <algorithm>
 #include <set>
 
 #include "engine/common/input_error.hpp"
 #include "engine/common/units.hpp"
+#include "engine/model/geometry_imports.hpp"
 
 namespace tkasim {
 namespace {
@@ -34,6 +36,22 @@ KneeModel KneeModel::build(const ModelParams& p) {
   KneeModel m;
   m.params = p;
   m.geometry = generateImplant(p.design);
+  // Imported surfaces and clouds replace generated ones of the same name, or add to them.
+  for (const auto& [name, s] : p.geometry.surfaces) {
+    HeightSurface surface = buildImportedSurface(name, s);
+    auto it = std::find_if(m.geometry.surfaces.begin(), m.geometry.surfaces.end(),
+                           [&](const HeightSurface& x) { return x.name() == name; });
+    if (it != m.geometry.surfaces.end()) *it = surface;
+    else m.geometry.surfaces.push_back(surface);
+  }
+  for (const auto& [name, c] : p.geometry.clouds) {
+    PointCloud cloud = buildImportedCloud(name, c);
+    m.imported_clouds.insert(name);
+    auto it = std::find_if(m.geometry.clouds.begin(), m.geometry.clouds.end(),
+                           [&](const PointCloud& x) { return x.name == name; });
+    if (it != m.geometry.clouds.end()) *it = cloud;
+    else m.geometry.clouds.push_back(cloud);
+  }
 
   for (const auto& [name, cp] : p.contact) {
     if (!cp.enabled) continue;

@@ -6,7 +6,7 @@
 // Segment masses and inertias: de Leva (1996), scaled by body mass and height.
 #pragma once
 
-#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -58,6 +58,7 @@ struct KneeModel {
   ImplantGeometry geometry;
   std::vector<ContactPairModel> contact_pairs;
   std::vector<LigamentModel> ligaments;
+  std::set<std::string> imported_clouds;  // clouds that came from CAD, not the generator
 
   RigidBodyInertia femur;    // thigh + upper-body share at the hip
   RigidBodyInertia patella;

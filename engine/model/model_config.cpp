@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "engine/common/input_error.hpp"
+#include "engine/model/geometry_imports.hpp"
 #include "engine/model/model_registry.hpp"
 
 namespace tkasim {
@@ -194,6 +195,7 @@ void walkTable(const toml::table& table, const std::string& prefix, std::vector<
   for (const auto& [k, node] : table) {
     const std::string key = prefix + std::string(k.str());
     const Where w = whereOf(node, file);
+    if (key == "geometry") continue;  // imported geometry: geometry_imports.cpp
     if (const Field* f = findField(fields, key)) {
       assignField(*f, node, w);
       continue;
@@ -251,6 +253,10 @@ ModelConfig parseModelTable(const toml::table& table, const std::string& file) {
       if (v.is_table()) m.contact.try_emplace(std::string(k.str()));
   std::vector<Field> fields = listFields(m);
   walkTable(table, "", fields, file);
+  if (const toml::node* g = table.get("geometry")) {
+    if (!g->is_table()) throw InputError("expected a table", file, whereOf(*g, file).line, "geometry");
+    m.geometry = parseGeometryImports(*g->as_table(), file);
+  }
   validateModel(m, file);
   return m;
 }
@@ -297,6 +303,7 @@ std::string formatModelToml(const ModelConfig& config, bool withComments) {
     if (withComments) out << "# " << f.doc << ' ' << describeRange(f) << '\n';
     out << leaf << " = " << formatValue(f) << '\n';
   }
+  out << formatGeometryImports(m.geometry);
   return out.str();
 }
 

@@ -146,14 +146,14 @@ struct MusclesParams {
   MuscleParams hamstrings{{-30, 350, 0}, {-25, -40, 0}, 2802};
   Vec3mm wrap_point_mm{32, 45, 0};  // on the femur: quadriceps path over the distal femur
   double wrap_onset_deg = 60;
-  double wrap_blend_deg = 10;
+  double wrap_blend_deg = 20;
   double hamstrings_force_N = 100;  // constant force
   double quadriceps_max_force_N = 5572;
 };
 
 struct ControllerParams {
-  double kp_N_s_per_deg = 40;      // on flexion speed error
-  double ki_N_per_deg = 400;       // on its integral (the flexion angle error)
+  double kp_N_s_per_deg = 200;     // on flexion speed error
+  double ki_N_per_deg = 2000;      // on its integral (the flexion angle error)
   double kd_N_s2_per_deg = 0.5;    // on its derivative (filtered)
   double derivative_filter_s = 0.01;
   double vm_share_gain_per_mm_s = 0.5;  // VM share rate per mm of patellar ML drift
@@ -194,8 +194,36 @@ struct ActivityParams {
 struct IntegratorParams {
   std::string method = "cvode_bdf";  // or "dopri45"
   double rel_tol = 1e-4;
-  double abs_tol_mm = 1e-4;
+  double abs_tol_mm = 1e-3;           // positions; angles use this per metre (rad)
+  double abs_tol_velocity_mm_s = 1;   // velocities; angular velocities this per metre (rad/s)
+  int max_order = 5;                  // cvode_bdf: highest BDF order
   double max_step_s = 5e-3;
+};
+
+// Geometry imported from CAD (tkasim geometry writes these sections). A surface or cloud with
+// the name of a generated one ("insert.medial_plateau", "femur.medial_condyle", ...) replaces it.
+struct ImportedSurface {
+  std::string body = "insert";
+  Vec3mm origin_mm{};       // surface frame S in its body: origin
+  Vec3mm rotation_deg{};    // and body-fixed X-Y-Z rotation
+  int degree = 0;
+  std::array<double, 2> centre_mm{};  // polynomial normalisation (u0, v0)
+  std::array<double, 2> scale_mm{1, 1};
+  std::vector<double> coefficients_mm;  // h [mm] in normalised coordinates, BivariatePolynomial order
+  std::vector<std::array<double, 2>> hull_mm;  // counter-clockwise (u, v)
+  std::string source;
+};
+
+struct ImportedCloud {
+  std::string body = "femur";
+  std::vector<Vec3mm> points_mm;
+  std::vector<double> areas_mm2;
+  std::string source;
+};
+
+struct GeometryImports {
+  std::map<std::string, ImportedSurface> surfaces;
+  std::map<std::string, ImportedCloud> clouds;
 };
 
 struct OutputParams {
@@ -215,6 +243,7 @@ struct ModelParams {
   ActivityParams activity;
   IntegratorParams integrator;
   OutputParams output;
+  GeometryImports geometry;
 };
 
 // The default ligament set for a design: "ps" (no cruciates), "pcr" (with PCL).

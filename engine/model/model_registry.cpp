@@ -203,7 +203,9 @@ std::vector<Field> listFields(ModelParams& m) {
   IntegratorParams& in = m.integrator;
   f.text("integrator.method", in.method, {"cvode_bdf", "dopri45"}, "cvode_bdf (stiff, default) or dopri45 (explicit)");
   f.num("integrator.rel_tol", in.rel_tol, "1", 1e-10, 1e-1, "relative error tolerance");
-  f.num("integrator.abs_tol_mm", in.abs_tol_mm, "mm", 1e-8, 1, "absolute tolerance of positions (angles: this per mm as rad, velocities x 100/s)");
+  f.num("integrator.abs_tol_mm", in.abs_tol_mm, "mm", 1e-8, 1, "absolute tolerance of positions (of angles: this value per metre, in rad)");
+  f.num("integrator.abs_tol_velocity_mm_s", in.abs_tol_velocity_mm_s, "mm/s", 1e-8, 1e3, "absolute tolerance of velocities (of angular velocities: this value per metre, in rad/s)");
+  f.integer("integrator.max_order", in.max_order, 1, 5, "cvode_bdf: highest BDF order");
   f.num("integrator.max_step_s", in.max_step_s, "s", 1e-6, 1, "largest step");
   f.num("output.sample_rate_Hz", m.output.sample_rate_Hz, "Hz", 1, 10000, "output sample rate");
   return out;

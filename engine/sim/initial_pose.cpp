@@ -83,17 +83,37 @@ InitialPose findInitialPose(KneeSystem& system) {
   const Pose X_WF = femurPose(height, adduction);
   setFreeBody(out.y, kFemurState, X_WF, m.femur);
 
-  // Patella: dome apex on the groove bottom at a trochlear angle that follows flexion, its axis
-  // along the groove normal; then moved along that normal until it just touches.
+  // Patella: dome apex over the groove bottom at a point of the trochlear surface that moves
+  // along the groove with flexion (10 deg + 0.6 x flexion of the 0..90 deg trochlear arc), its
+  // axis along the surface normal there; then moved along that normal until it just touches.
   const ContactPairModel* pf = findPair(m, "femur.trochlea");
-  const TrochleaParams& tr = m.params.design.trochlea;
-  const double alpha = (10 + 0.6 * units::radToDeg(flexion0)) * units::kDeg;
-  const Vec3 normal_F(std::cos(alpha), -std::sin(alpha), 0);
-  const Vec3 bottom_F = Vec3(tr.centre_ap_mm, tr.centre_height_mm, 0) * units::kMm + tr.groove_radius_mm * units::kMm * normal_F;
-  const Mat3 R_FP = rotZ(-alpha);
-  const Vec3 apex_P(-m.params.design.patella.dome_height_mm * units::kMm, 0, 0);
+  Pose X_FP = Pose::identity();
+  Vec3 normal_F = Vec3::UnitX();
+  if (pf) {
+    const HeightSurface& troch = *pf->surface;
+    const Vec2 lo = troch.hull().calcMin(), hi = troch.hull().calcMax();
+    const double share = std::clamp((10 + 0.6 * units::radToDeg(flexion0)) / 90.0, 0.05, 0.95);
+    const double u = lo.x() + share * (hi.x() - lo.x());
+    double vBest = 0.5 * (lo.y() + hi.y()), hBest = INFINITY;
+    for (int i = 0; i <= 200; ++i) {  // groove bottom: lowest height across the groove
+      const double v = lo.y() + (hi.y() - lo.y()) * i / 200.0;
+      if (!troch.hull().contains(Vec2(u, v))) continue;
+      const double h = troch.calcHeight(u, v);
+      if (h < hBest) { hBest = h; vBest = v; }
+    }
+    const Pose& X_FS = troch.X_BS();
+    normal_F = X_FS.R * troch.calcUnitNormal(u, vBest);
+    const Vec3 bottom_F = X_FS * Vec3(u, hBest, vBest);
+    const Vec3 xAxis = normal_F;
+    const Vec3 zAxis = (Vec3::UnitZ() - Vec3::UnitZ().dot(xAxis) * xAxis).normalized();
+    X_FP.R.col(0) = xAxis;
+    X_FP.R.col(1) = zAxis.cross(xAxis);
+    X_FP.R.col(2) = zAxis;
+    const Vec3 apex_P(-m.params.design.patella.dome_height_mm * units::kMm, 0, 0);
+    X_FP.p = bottom_F - X_FP.R * apex_P;
+  }
   double offset = 0.002;
-  auto patellaPose = [&](double o) { return X_WF * Pose{R_FP, bottom_F + o * normal_F - R_FP * apex_P}; };
+  auto patellaPose = [&](double o) { return X_WF * Pose{X_FP.R, X_FP.p + o * normal_F}; };
   if (pf) {
     for (int it = 0; it < 30; ++it) {
       const double g = calcCloudGap(*pf->cloud, *pf->surface, patellaPose(offset), X_WF);

@@ -1,5 +1,6 @@
 #include "engine/sim/knee_measures.hpp"
 
+#include <Eigen/Dense>
 #include <cmath>
 
 #include "engine/common/units.hpp"
@@ -19,7 +20,49 @@ std::size_t KneeMeasures::add(const std::string& name, const std::string& unit,
   return channels_.size() - 1;
 }
 
+namespace {
+Vec3 calcCloudLowestPoint_T(const PointCloud& cloud, const Pose& X_TF) {
+  std::vector<Vec3> p_T;
+  p_T.reserve(cloud.size());
+  std::size_t lowest = 0;
+  for (std::size_t k = 0; k < cloud.size(); ++k) {
+    p_T.push_back(X_TF * cloud.p_B[k]);
+    if (p_T[k].y() < p_T[lowest].y()) lowest = k;
+  }
+  const Vec3 p0 = p_T[lowest];
+  constexpr double kRadius = 6e-3;
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+  int used = 0;
+  for (const Vec3& p : p_T) {
+    const double x = p.x() - p0.x(), z = p.z() - p0.z(), r2 = (x * x + z * z) / (kRadius * kRadius);
+    if (r2 >= 1) continue;
+    const double w = (1 - r2) * (1 - r2);
+    Eigen::Matrix<double, 6, 1> row;
+    row << 1, x, z, x * x, x * z, z * z;
+    A += w * row * row.transpose();
+    b += w * row * (p.y() - p0.y());
+    ++used;
+  }
+  if (used < 6) return p0;
+  const Eigen::Matrix<double, 6, 1> q = A.ldlt().solve(b);
+  Eigen::Matrix2d H;
+  H << 2 * q(3), q(4), q(4), 2 * q(5);
+  if (H.determinant() <= 0 || H(0, 0) <= 0) return p0;  // not a bowl: keep the lowest point
+  const Vec2 xz = H.ldlt().solve(-Vec2(q(1), q(2)));
+  if (xz.norm() > kRadius) return p0;
+  const double y = q(0) + q(1) * xz.x() + q(2) * xz.y() + q(3) * xz.x() * xz.x() +
+                   q(4) * xz.x() * xz.y() + q(5) * xz.y() * xz.y();
+  return p0 + Vec3(xz.x(), y, xz.y());
+}
+}  // namespace
+
 Vec3 KneeMeasures::calcLowestPoint_T(const KneeSnapshot& s, int side) const {
+  const std::string cloudName = side == 0 ? "femur.medial_condyle" : "femur.lateral_condyle";
+  if (model_.imported_clouds.count(cloudName)) {
+    const PointCloud* cloud = model_.geometry.findCloud(cloudName);
+    return calcCloudLowestPoint_T(*cloud, s.tibia.X_WB.inverse() * s.femur.X_WB);
+  }
   const CondyleParams& c = side == 0 ? model_.params.design.femur.medial : model_.params.design.femur.lateral;
   const Pose X_TF = s.tibia.X_WB.inverse() * s.femur.X_WB;
   const Vec3 n_F = X_TF.R.transpose() * Vec3(0, -1, 0);

@@ -4,6 +4,10 @@
 // surface whose outward normal is -y of T, i.e. n_F = R_TF^T (0, -1, 0); with
 // sin psi = n_F.z and n(phi) = (n_F.x, n_F.y) / cos psi it is
 // p_F = c_k + R_k n(phi) + (0, 0, ml) - R_c (n(phi), 0) + R_c n_F.
+// Lowest point of an imported (CAD) condyle cloud: the lowest cloud point in T, refined by a
+// weighted least-squares quadric y(x, z) = a + b x + c z + d x^2 + e x z + f z^2 over the points
+// within 6 mm of it (weights (1 - r^2/R^2)^2, so points enter and leave smoothly) and taken at
+// the quadric's minimum, so the AP position does not jump from one cloud point to the next.
 #pragma once
 
 #include <string>

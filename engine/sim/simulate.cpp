@@ -14,20 +14,22 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Absolute tolerances per state: positions abs_tol, angles abs_tol per metre, velocities x100.
+// Absolute tolerances per state: positions and velocities as given; angles (quaternion
+// components, rad) and angular velocities take the same numbers per metre; the controller's
+// force integral 1 N per mm of position tolerance.
 Eigen::VectorXd absoluteTolerances(const IntegratorParams& p) {
-  const double pos = p.abs_tol_mm * units::kMm;
+  const double pos = p.abs_tol_mm * units::kMm, vel = p.abs_tol_velocity_mm_s * units::kMm;
   Eigen::VectorXd tol(kStateSize);
   for (int body : {kFemurState, kPatellaState}) {
     tol.segment<3>(body).setConstant(pos);
     tol.segment<4>(body + 3).setConstant(pos);
-    tol.segment<3>(body + 7).setConstant(100 * pos);
-    tol.segment<3>(body + 10).setConstant(100 * pos);
+    tol.segment<3>(body + 7).setConstant(vel);
+    tol.segment<3>(body + 10).setConstant(vel);
   }
   tol(kInsertState) = pos;
-  tol(kInsertState + 1) = 100 * pos;
-  tol(kControlState) = 1e3 * pos;      // N
-  tol(kControlState + 1) = 100 * pos;  // rad/s
+  tol(kInsertState + 1) = vel;
+  tol(kControlState) = 1e3 * pos;  // N
+  tol(kControlState + 1) = vel;    // rad/s
   tol(kControlState + 2) = pos;
   return tol;
 }
@@ -77,8 +79,10 @@ RunResult simulate(const ModelConfig& config, const RunOptions& options) {
   opts.abs_tol_per_state = absoluteTolerances(config.integrator);
   opts.max_step = config.integrator.max_step_s;
   opts.initial_step = 1e-5;
+  opts.max_order = config.integrator.max_order;
   std::unique_ptr<Integrator> integrator =
-      makeIntegrator(parseIntegratorKind(config.integrator.method), system, opts);
+      makeIntegrator(config.integrator.method == "dopri45" ? IntegratorKind::DormandPrince45 : IntegratorKind::CvodeBdf,
+                     system, opts);
   const double t0 = activity.startTime(), t1 = activity.endTime();
   integrator->reset(t0, y);
 
