@@ -1,1 +1,32 @@
+# The study driver: sweep files, case expansion, parallel runner, HDF5 store (library
+# tkasim_study), and the `tkasim` command line (study/tkasim.cpp, one file per subcommand in
+# study/cli/).
+add_library(tkasim_study
+  sha256.cpp
+  store/case_record.cpp
+  store/hdf5_util.cpp
+  store/results_file.cpp
+  store/results_queue.cpp
+  sweep/toml_util.cpp
+  sweep/label_format.cpp
+  sweep/study_spec.cpp
+  sweep/case_expansion.cpp
+  sweep/resolved_study.cpp
+  runner/progress.cpp
+  runner/case_runner.cpp
+  runner/study_runner.cpp
+  runner/simulate_case.cpp
+)
+target_include_directories(tkasim_study PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(tkasim_study PUBLIC tkasim_engine hdf5::hdf5 TBB::tbb tomlplusplus::tomlplusplus
+                      Threads::Threads)
 
+# Subcommands: each study/cli/<name>_command.cpp defines add<Name>Command(CLI::App&).
+add_executable(tkasim
+  tkasim.cpp
+  cli/cli_support.cpp
+  cli/run_command.cpp
+  cli/study_command.cpp
+  cli/defaults_command.cpp
+)
+target_link_libraries(tkasim PRIVATE tkasim_study CLI11::CLI11)

@@ -1,0 +1,143 @@
+#include "study/runner/study_runner.hpp"
+
+#include <optional>
+#include <set>
+#include <sstream>
+
+namespace tkasim::study {
+namespace {
+
+std::vector<CaseJob> makeJobs(const ResolvedStudy& study) {
+  std::vector<CaseJob> jobs;
+  for (const ResolvedCase& c : study.cases) {
+    CaseJob job;
+    job.row.index = c.spec.index;
+    job.row.id = c.spec.id;
+    job.row.label = c.spec.label;
+    job.row.hash = c.hash;
+    job.row.params = c.params;
+    job.model_toml = c.model_toml;
+    job.overrides_toml = c.overrides_toml;
+    job.rejection = c.rejection;
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
+Provenance makeProvenance(const ResolvedStudy& study, const StudyOptions& options) {
+  Provenance provenance;
+  const bool built_in = study.spec.text.empty() && study.spec.base_model.empty();
+  provenance.input_path = built_in ? "" : study.spec.source;
+  provenance.input_toml = study.spec.text;
+  provenance.base_model_toml = study.base_model_toml;
+  provenance.command_line = options.command_line;
+  return provenance;
+}
+
+bool keepStored(const StoredCase& stored, const CaseRow& row, bool rerun_failed) {
+  if (!stored.complete || stored.record.row.hash != row.hash) return false;
+  const CaseStatus status = stored.record.row.status;
+  return status == CaseStatus::Completed || (!rerun_failed && isFinished(status));
+}
+
+}  // namespace
+
+StudyReport runStudy(const ResolvedStudy& study, const CaseFunction& run_case,
+                     const StudyOptions& options) {
+  std::vector<CaseJob> jobs = makeJobs(study);
+  std::vector<CaseRow> rows;
+  for (const CaseJob& job : jobs) rows.push_back(job.row);
+  const Provenance provenance = makeProvenance(study, options);
+  StudyReport report;
+  report.case_count = jobs.size();
+
+  std::vector<std::size_t> to_run;
+  FileInfo info;
+  std::optional<ResultsFile> file;
+  if ((options.resume || options.rerun_failed) && std::filesystem::exists(options.output)) {
+    const ResultsContents existing = readResultsFile(options.output, false);
+    std::set<std::string> kept;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto stored = existing.cases.find(rows[i].id);
+      if (stored != existing.cases.end() &&
+          keepStored(stored->second, rows[i], options.rerun_failed)) {
+        const CaseRow& old = stored->second.record.row;
+        rows[i].status = old.status;
+        rows[i].message = old.message;
+        rows[i].wall_time_s = old.wall_time_s;
+        kept.insert(rows[i].id);
+      } else {
+        to_run.push_back(i);
+      }
+    }
+    report.kept_count = kept.size();
+    file.emplace(ResultsFile::openForUpdate(options.output));
+    info = existing.info;
+    const FileInfo now = makeFileInfo(options.kind, study.spec.name);
+    info.kind = now.kind;
+    info.name = now.name;
+    info.engine_version = now.engine_version;
+    info.git_commit = now.git_commit;
+    info.host = now.host;
+    info.resumed_utc = now.started_utc;
+    info.finished_utc.clear();
+    file->writeInfo(info);
+    file->writeProvenance(provenance);
+    // The table first: a case about to be replaced reads `pending` before its group goes.
+    file->writeCaseTable(study.columns, rows);
+    for (const auto& [id, stored] : existing.cases) {
+      if (kept.count(id) == 0) file->removeCase(id);
+    }
+  } else {
+    info = makeFileInfo(options.kind, study.spec.name);
+    file.emplace(ResultsFile::create(options.output, info, provenance));
+    file->writeCaseTable(study.columns, rows);
+    for (std::size_t i = 0; i < rows.size(); ++i) to_run.push_back(i);
+  }
+
+  ResultsQueue queue(std::move(*file));
+  file.reset();
+  const JobFunction run_job = [&](std::size_t index) {
+    return run_case(*study.cases[index].config);
+  };
+  report.summary = runCases(jobs, to_run, run_job, queue, {options.threads, options.progress});
+  ResultsFile finished = queue.finish();
+  info.finished_utc = formatUtcNow();
+  finished.writeInfo(info);
+  finished.close();
+
+  for (std::size_t slot = 0; slot < to_run.size(); ++slot) {
+    const CaseOutcome& outcome = report.summary.outcomes[slot];
+    CaseRow& row = rows[to_run[slot]];
+    row.status = outcome.status;
+    row.message = outcome.message;
+    row.wall_time_s = outcome.wall_time_s;
+  }
+  for (const CaseRow& row : rows) {
+    if (row.status != CaseStatus::Completed) {
+      report.failures.push_back({row.id, row.label, row.status, row.message, row.wall_time_s});
+    }
+  }
+  return report;
+}
+
+std::string formatReport(const StudyReport& report) {
+  std::ostringstream out;
+  out << report.case_count << (report.case_count == 1 ? " case: " : " cases: ")
+      << report.case_count - report.failures.size() << " completed, " << report.failures.size()
+      << " did not complete";
+  if (report.kept_count > 0) out << "; " << report.kept_count << " kept from the existing file";
+  out << "; ran " << report.summary.outcomes.size() << " in "
+      << formatDuration(report.summary.wall_time_s) << "\n";
+  if (!report.failures.empty()) {
+    out << "Cases that did not complete:\n";
+    for (const CaseOutcome& failure : report.failures) {
+      out << "  " << failure.id << " (" << failure.label << "): " << toString(failure.status);
+      if (!failure.message.empty()) out << ": " << failure.message;
+      out << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace tkasim::study

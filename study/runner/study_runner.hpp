@@ -1,0 +1,47 @@
+// Runs a resolved study into its results file: creates the file (or, with resume, completes an
+// existing one), runs the cases in parallel through the single writer, and reports.
+//
+// Resume: a case of the study is kept from the existing file when the file holds a complete
+// /runs/<id> group with the same hash that completed (or, without rerun_failed, that finished
+// in any other way); every other case runs again. Groups the study does not keep are removed.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "engine/model/model_config.hpp"
+#include "study/runner/case_runner.hpp"
+#include "study/sweep/resolved_study.hpp"
+
+namespace tkasim::study {
+
+// Runs one case's model: tkasim::simulate by default (simulate_case.hpp), analytic systems in
+// tests.
+using CaseFunction = std::function<RunResult(const ModelConfig&)>;
+
+struct StudyOptions {
+  std::filesystem::path output;
+  std::string kind = "study";  // the file's `kind` attribute
+  int threads = 0;             // 0: all cores
+  bool resume = false;         // complete an existing file
+  bool rerun_failed = false;   // with resume: also rerun cases that finished without completing
+  ProgressMode progress = ProgressMode::Auto;
+  std::string command_line;  // stored as provenance
+};
+
+struct StudyReport {
+  std::size_t case_count = 0;         // cases of the study
+  std::size_t kept_count = 0;         // kept from the existing file (resume)
+  RunSummary summary;                 // the cases that ran
+  std::vector<CaseOutcome> failures;  // every case of the file that did not complete, in order
+  bool allCompleted() const { return failures.empty(); }
+};
+
+StudyReport runStudy(const ResolvedStudy& study, const CaseFunction& run_case,
+                     const StudyOptions& options);
+
+// The end-of-study summary: counts, wall time, and every failure with its reason.
+std::string formatReport(const StudyReport& report);
+
+}  // namespace tkasim::study

@@ -1,0 +1,78 @@
+// What the results file holds about one case: its row of the /cases table and, once it has run,
+// its resolved model and time series (results/README.md documents the layout).
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "engine/sim/run_result.hpp"
+
+namespace tkasim::study {
+
+// The state of a case in a results file: not yet run, or how its run ended. A superset of
+// RunStatus: `Failed` is a case whose run threw, `Pending` one that has not finished yet.
+enum class CaseStatus {
+  Pending,
+  Completed,
+  NotANumber,
+  Diverged,
+  FemurOffInsert,
+  ControllerSaturated,
+  WallTimeLimit,
+  InputRejected,
+  Failed,
+};
+
+// Names as stored in the file: "pending", "completed", "not_a_number", "diverged",
+// "femur_off_insert", "controller_saturated", "wall_time_limit", "input_rejected", "failed".
+std::string_view toString(CaseStatus status);
+// Inverse of toString; throws InputError for an unknown name.
+CaseStatus parseCaseStatus(std::string_view name);
+CaseStatus toCaseStatus(RunStatus status);
+// The run status a case status stands for; none for Pending and Failed.
+std::optional<RunStatus> toRunStatus(CaseStatus status);
+// True for every status a case can end with, false for Pending.
+inline bool isFinished(CaseStatus status) {
+  return status != CaseStatus::Pending;
+}
+
+// A varied parameter: one column of /cases, named by its model key path. Numbers are stored
+// as float64; any other value (string, boolean, array) as its TOML text.
+struct ParamColumn {
+  enum class Type { Number, Text };
+  std::string key;
+  Type type = Type::Number;
+
+  friend bool operator==(const ParamColumn&, const ParamColumn&) = default;
+};
+using ParamValue = std::variant<double, std::string>;
+
+// One row of /cases.
+struct CaseRow {
+  int index = 0;  // position in the study's expansion
+  std::string id;
+  std::string label;
+  std::string hash;
+  CaseStatus status = CaseStatus::Pending;
+  std::string message;
+  double wall_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN while pending
+  std::vector<ParamValue> params;  // one per ParamColumn of the file, in column order
+
+  friend bool operator==(const CaseRow&, const CaseRow&) = default;
+};
+
+// A finished case: its row and what /runs/<id>/ holds. run.status and run.message are not
+// stored separately: row.status and row.message are the case's outcome.
+struct CaseRecord {
+  CaseRow row;
+  std::string model_toml;      // the resolved model, canonical text (what the hash is made of)
+  std::string overrides_toml;  // the case's overrides of the base model, as TOML
+  RunResult run;               // series and statistics (empty for a case that threw)
+};
+
+}  // namespace tkasim::study

@@ -1,0 +1,69 @@
+// Thin RAII and error handling over the HDF5 C API, for the results store only.
+// Every failing HDF5 call throws std::runtime_error carrying HDF5's own error stack.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <hdf5.h>
+
+namespace tkasim::study::h5 {
+
+// Owns one HDF5 identifier and closes it with the matching H5*close.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& other) noexcept : id_(other.id_), closer_(other.closer_) { other.id_ = -1; }
+  Handle& operator=(Handle&& other) noexcept;
+  ~Handle() { reset(); }
+
+  hid_t get() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void reset();     // closes now (errors while closing are ignored)
+  hid_t release();  // gives up ownership: the caller closes the identifier
+
+ private:
+  hid_t id_ = -1;
+  Closer closer_ = nullptr;
+};
+
+// Turns off HDF5's automatic printing of error stacks (we throw them instead). Idempotent.
+void silenceErrorPrinting();
+// Throws std::runtime_error("HDF5: <what>: <error stack>") when id/status is negative.
+hid_t check(hid_t id, const std::string& what);
+
+Handle takeFile(hid_t id, const std::string& what);
+Handle takeGroup(hid_t id, const std::string& what);
+Handle takeDataset(hid_t id, const std::string& what);
+Handle takeAttribute(hid_t id, const std::string& what);
+Handle takeType(hid_t id, const std::string& what);
+Handle takeSpace(hid_t id, const std::string& what);
+Handle takePlist(hid_t id, const std::string& what);
+
+// A variable-length UTF-8 string type.
+Handle makeStringType();
+
+bool hasLink(hid_t location, const std::string& name);
+bool hasAttribute(hid_t object, const std::string& name);
+
+// Scalar attributes (an existing attribute of the same name is replaced).
+void writeAttribute(hid_t object, const std::string& name, const std::string& value);
+void writeAttribute(hid_t object, const std::string& name, double value);
+void writeAttribute(hid_t object, const std::string& name, std::int64_t value);
+std::string readStringAttribute(hid_t object, const std::string& name);
+double readDoubleAttribute(hid_t object, const std::string& name);
+std::int64_t readIntAttribute(hid_t object, const std::string& name);
+
+// A scalar variable-length string dataset (replaced when it exists).
+void writeStringDataset(hid_t location, const std::string& name, const std::string& text);
+std::string readStringDataset(hid_t location, const std::string& name);
+
+// Link names of a group, in creation order when the group tracks it, else by name.
+std::vector<std::string> listLinks(hid_t group);
+
+}  // namespace tkasim::study::h5

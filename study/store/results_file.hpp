@@ -1,0 +1,107 @@
+// The HDF5 results file of a run, a study or an optimisation: the layout of results/README.md.
+//
+// ResultsFile is the writer. It is not thread-safe: one thread owns it (ResultsQueue runs that
+// thread for studies). Every write of a case ends with H5Fflush, in this order: the case's group
+// /runs/<id> completely, its `complete` attribute last, flush; then its /cases row, flush. A
+// process killed at any moment therefore leaves a file that holds every case written before,
+// and a group without `complete` is a half-written one that readers ignore.
+//
+// readResultsFile() is the reader (used by --resume and the tests).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "study/store/case_record.hpp"
+#include "study/store/hdf5_util.hpp"
+
+namespace tkasim::study {
+
+// The attributes of `/`.
+struct FileInfo {
+  std::string kind;  // "run", "study" or "optimization"
+  std::string name;
+  std::string engine_version;
+  std::string git_commit;
+  std::string host;
+  std::string started_utc;
+  std::string resumed_utc;   // empty unless the file was completed by --resume
+  std::string finished_utc;  // empty while running or when killed
+
+  friend bool operator==(const FileInfo&, const FileInfo&) = default;
+};
+
+// The datasets and attributes of `/provenance`.
+struct Provenance {
+  std::string input_toml;       // text of the file the user gave (empty for the built-in default)
+  std::string input_path;       // its path as given (empty for the built-in default)
+  std::string base_model_toml;  // the resolved base model, canonical and complete
+  std::string command_line;     // the tkasim command line that wrote the file
+
+  friend bool operator==(const Provenance&, const Provenance&) = default;
+};
+
+// Fills the engine version, git commit, host and start time of the running tkasim.
+FileInfo makeFileInfo(std::string kind, std::string name);
+// Current UTC time as ISO 8601, e.g. "2024-05-01T12:34:56Z".
+std::string formatUtcNow();
+
+class ResultsFile {
+ public:
+  // Creates (truncates) the file and writes its attributes and provenance.
+  static ResultsFile create(const std::filesystem::path& path, const FileInfo& info,
+                            const Provenance& provenance);
+  // Opens an existing results file for writing (--resume). Throws InputError when it is not a
+  // tkasim results file of a supported format version.
+  static ResultsFile openForUpdate(const std::filesystem::path& path);
+
+  ResultsFile(ResultsFile&&) noexcept = default;
+  ResultsFile& operator=(ResultsFile&&) noexcept = default;
+  ~ResultsFile() = default;
+
+  const std::filesystem::path& path() const { return path_; }
+
+  void writeInfo(const FileInfo& info);
+  void writeProvenance(const Provenance& provenance);
+  // Replaces /cases with these columns and rows (row i at position i), and flushes.
+  void writeCaseTable(const std::vector<ParamColumn>& columns, const std::vector<CaseRow>& rows);
+  // Rewrites one row of /cases (extending the table when row.index is past its end), flushes.
+  void writeCaseRow(const CaseRow& row);
+  // Writes /runs/<id> (replacing an old group of that id), flushes, then writes its row.
+  void writeCase(const CaseRecord& record);
+  // Removes /runs/<id> if present (a stale or half-written case).
+  void removeCase(const std::string& id);
+  void flush();
+  void close();  // flushes and closes; the destructor closes too
+
+ private:
+  ResultsFile(std::filesystem::path path, h5::Handle file);
+
+  std::filesystem::path path_;
+  h5::Handle file_;
+  std::vector<ParamColumn> columns_;  // of the current /cases table
+};
+
+// What a reader finds in /runs/<id>.
+struct StoredCase {
+  CaseRecord record;      // record.row.params and record.row.index come from /cases
+  bool complete = false;  // false: a half-written group (the writer was killed)
+};
+
+struct ResultsContents {
+  FileInfo info;
+  int format_version = 0;
+  Provenance provenance;
+  std::vector<ParamColumn> columns;
+  std::vector<CaseRow> rows;                // /cases in file order
+  std::map<std::string, StoredCase> cases;  // /runs, by id
+};
+
+// Reads a results file; without series, RunResult channels are left empty (cheap, for --resume).
+// Throws InputError when the file is not a tkasim results file.
+ResultsContents readResultsFile(const std::filesystem::path& path, bool with_series = true);
+
+}  // namespace tkasim::study

@@ -1,0 +1,70 @@
+#include "study/store/results_queue.hpp"
+
+#include <utility>
+
+#include "engine/common/input_error.hpp"
+
+namespace tkasim::study {
+
+ResultsQueue::ResultsQueue(ResultsFile file) : file_(std::move(file)) {
+  thread_ = std::thread([this] { writeLoop(); });
+}
+
+ResultsQueue::~ResultsQueue() {
+  if (!thread_.joinable()) return;
+  try {
+    finish();
+  } catch (...) {
+    // Destruction during unwinding: the error of the writer cannot be reported here.
+  }
+}
+
+void ResultsQueue::push(CaseRecord record) {
+  {
+    std::lock_guard lock(mutex_);
+    if (error_) return;
+    pending_.push_back(std::move(record));
+  }
+  wake_.notify_one();
+}
+
+bool ResultsQueue::failed() const {
+  std::lock_guard lock(mutex_);
+  return error_ != nullptr;
+}
+
+void ResultsQueue::writeLoop() {
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    wake_.wait(lock, [this] { return stopping_ || !pending_.empty(); });
+    if (pending_.empty()) return;  // stopping, nothing left
+    CaseRecord record = std::move(pending_.front());
+    pending_.pop_front();
+    if (error_) continue;
+    lock.unlock();
+    std::exception_ptr error;
+    try {
+      file_->writeCase(record);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    lock.lock();
+    if (error && !error_) error_ = error;
+  }
+}
+
+ResultsFile ResultsQueue::finish() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_one();
+  if (thread_.joinable()) thread_.join();
+  if (error_) std::rethrow_exception(error_);
+  TKASIM_DEMAND(file_.has_value());
+  ResultsFile file = std::move(*file_);
+  file_.reset();
+  return file;
+}
+
+}  // namespace tkasim::study

@@ -1,0 +1,20 @@
+// The `tkasim` command line: one subcommand per file in study/cli/. To add one, write
+// study/cli/<name>_command.{hpp,cpp} with `void add<Name>Command(CLI::App&)`, list it in
+// study/CMakeLists.txt and call it below.
+#include <CLI/CLI.hpp>
+
+#include "study/cli/defaults_command.hpp"
+#include "study/cli/run_command.hpp"
+#include "study/cli/study_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"tkasim: forward-dynamics simulation of total knee arthroplasty designs"};
+  app.set_version_flag("--version",
+                       std::string("tkasim ") + TKASIM_VERSION + " (" + TKASIM_GIT_COMMIT + ")");
+  app.require_subcommand(1);
+  tkasim::study::cli::addRunCommand(app);
+  tkasim::study::cli::addStudyCommand(app);
+  tkasim::study::cli::addDefaultsCommand(app);
+  CLI11_PARSE(app, argc, argv);
+  return 0;
+}

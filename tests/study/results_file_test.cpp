@@ -1,0 +1,214 @@
+// The HDF5 store: every field written comes back, rows can be rewritten and appended, a
+// half-written group is recognised, and files that are not tkasim results are refused.
+#include "study/store/results_file.hpp"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include "engine/common/input_error.hpp"
+#include "study/store/results_queue.hpp"
+#include "study_test_util.hpp"
+
+namespace tkasim::study {
+namespace {
+
+using testing::makeOscillatorResult;
+using testing::makeScratchDir;
+
+const std::vector<ParamColumn> kColumns = {{"design.insert.pivot_ml_mm", ParamColumn::Type::Number},
+                                           {"design.insert.bearing", ParamColumn::Type::Text}};
+
+std::string caseName(int i) {
+  std::string name = "c";  // (not "c" + ...: GCC 12 warns falsely with -Wrestrict)
+  name += std::to_string(i);
+  return name;
+}
+
+CaseRow makeRow(int index, const std::string& id, double pivot, const std::string& bearing) {
+  CaseRow row;
+  row.index = index;
+  row.id = id;
+  row.label = "pivot ";
+  row.label += std::to_string(pivot);
+  row.label += " — “quoted” label";
+  row.hash = std::string(64, static_cast<char>('a' + index));
+  row.params = {pivot, bearing};
+  return row;
+}
+
+TEST(ResultsFileTest, RoundTripOfEveryField) {
+  const auto path = makeScratchDir("round_trip") / "study.h5";
+  FileInfo info = makeFileInfo("study", "pivot_offset");
+  EXPECT_EQ(info.engine_version, TKASIM_VERSION);
+  EXPECT_FALSE(info.started_utc.empty());
+  info.resumed_utc = "2024-01-02T03:04:05Z";
+  const Provenance provenance{"name = \"pivot_offset\"\n# ünïcode\n", "studies/pivot.toml",
+                              "[design]\nx = 1.0\n", "tkasim study studies/pivot.toml"};
+  std::vector<CaseRow> rows = {makeRow(0, "baseline", 0, "fixed"),
+                               makeRow(1, "c0000", -10, "mobile"),
+                               makeRow(2, "c0001", 10, "mobile")};
+  {
+    ResultsFile file = ResultsFile::create(path, info, provenance);
+    file.writeCaseTable(kColumns, rows);
+    CaseRecord completed;
+    completed.row = rows[1];
+    completed.row.status = CaseStatus::Completed;
+    completed.row.wall_time_s = 1.25;
+    completed.model_toml = "[design.insert]\npivot_ml_mm = -10.0\n";
+    completed.overrides_toml = "design.insert.pivot_ml_mm = -10\n";
+    completed.run = makeOscillatorResult(3, 2, 1.5);
+    file.writeCase(completed);
+    CaseRecord failed;
+    failed.row = rows[2];
+    failed.row.status = CaseStatus::Failed;
+    failed.row.message = "threw: out of memory";
+    failed.row.wall_time_s = 0.5;
+    file.writeCase(failed);
+    info.finished_utc = "2024-01-02T04:00:00Z";
+    file.writeInfo(info);
+    file.close();
+  }
+  const ResultsContents contents = readResultsFile(path);
+  EXPECT_EQ(contents.format_version, 1);
+  EXPECT_EQ(contents.info, info);
+  EXPECT_EQ(contents.provenance, provenance);
+  EXPECT_EQ(contents.columns, kColumns);
+  ASSERT_EQ(contents.rows.size(), 3u);
+  EXPECT_EQ(contents.rows[0].status, CaseStatus::Pending);
+  EXPECT_TRUE(std::isnan(contents.rows[0].wall_time_s));
+  EXPECT_EQ(contents.rows[0].params, rows[0].params);
+  EXPECT_EQ(contents.rows[0].label, rows[0].label);
+  EXPECT_EQ(contents.rows[1].status, CaseStatus::Completed);
+  EXPECT_EQ(contents.rows[1].wall_time_s, 1.25);
+  EXPECT_EQ(contents.rows[2].status, CaseStatus::Failed);
+  EXPECT_EQ(contents.rows[2].message, "threw: out of memory");
+
+  ASSERT_EQ(contents.cases.size(), 2u);
+  const StoredCase& stored = contents.cases.at("c0000");
+  EXPECT_TRUE(stored.complete);
+  EXPECT_EQ(stored.record.row, contents.rows[1]);
+  EXPECT_EQ(stored.record.model_toml, "[design.insert]\npivot_ml_mm = -10.0\n");
+  EXPECT_EQ(stored.record.overrides_toml, "design.insert.pivot_ml_mm = -10\n");
+  const RunResult expected = makeOscillatorResult(3, 2, 1.5);
+  const RunResult& run = stored.record.run;
+  EXPECT_EQ(run.status, RunStatus::Completed);
+  EXPECT_EQ(run.message, "");
+  EXPECT_EQ(run.end_time_s, expected.end_time_s);
+  EXPECT_EQ(run.body_weight_N, expected.body_weight_N);
+  EXPECT_EQ(run.stats.wall_time_s, 1.25);
+  EXPECT_EQ(run.stats.rhs_evaluations, expected.stats.rhs_evaluations);
+  EXPECT_EQ(run.stats.steps, expected.stats.steps);
+  EXPECT_EQ(run.stats.rejected_steps, expected.stats.rejected_steps);
+  EXPECT_EQ(run.stats.contact_time_share, expected.stats.contact_time_share);
+  testing::expectSameChannels(run, expected, "c0000");  // NaN samples included, order kept
+
+  const StoredCase& failed = contents.cases.at("c0001");
+  EXPECT_TRUE(failed.complete);
+  EXPECT_EQ(failed.record.row.status, CaseStatus::Failed);
+  EXPECT_TRUE(failed.record.run.channels.empty());
+
+  const ResultsContents without_series = readResultsFile(path, false);
+  EXPECT_TRUE(without_series.cases.at("c0000").record.run.channels.empty());
+  EXPECT_EQ(without_series.cases.at("c0000").record.row, contents.rows[1]);
+}
+
+TEST(ResultsFileTest, RowsAreRewrittenAndAppended) {
+  const auto path = makeScratchDir("rows") / "opt.h5";
+  {
+    ResultsFile file = ResultsFile::create(path, makeFileInfo("optimization", "opt"), {});
+    file.writeCaseTable(kColumns, {});
+    for (int i = 0; i < 70; ++i) {  // past one chunk of rows
+      CaseRow row = makeRow(i, caseName(i), i, "fixed");
+      row.status = CaseStatus::Completed;
+      file.writeCaseRow(row);
+    }
+    CaseRow rewritten = makeRow(3, "c3", -1, "mobile");
+    rewritten.status = CaseStatus::Diverged;
+    rewritten.message = "step size too small";
+    file.writeCaseRow(rewritten);
+  }
+  const ResultsContents contents = readResultsFile(path);
+  ASSERT_EQ(contents.rows.size(), 70u);
+  EXPECT_EQ(contents.rows[69].id, "c69");
+  EXPECT_EQ(contents.rows[3].status, CaseStatus::Diverged);
+  EXPECT_EQ(contents.rows[3].message, "step size too small");
+  EXPECT_EQ(std::get<std::string>(contents.rows[3].params[1]), "mobile");
+  EXPECT_EQ(std::get<double>(contents.rows[4].params[0]), 4);
+}
+
+TEST(ResultsFileTest, HalfWrittenGroupIsNotComplete) {
+  const auto path = makeScratchDir("half_written") / "study.h5";
+  {
+    ResultsFile file = ResultsFile::create(path, makeFileInfo("study", "s"), {});
+    file.writeCaseTable(kColumns, {makeRow(0, "c0000", 1, "fixed")});
+  }
+  // What a writer killed in the middle of a case leaves: a group without `complete`.
+  hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  hid_t group = H5Gcreate2(file, "/runs/c0000", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(group, 0);
+  H5Gclose(group);
+  H5Fclose(file);
+  const ResultsContents contents = readResultsFile(path);
+  ASSERT_EQ(contents.cases.count("c0000"), 1u);
+  EXPECT_FALSE(contents.cases.at("c0000").complete);
+  EXPECT_EQ(contents.rows[0].status, CaseStatus::Pending);
+
+  ResultsFile reopened = ResultsFile::openForUpdate(path);
+  reopened.removeCase("c0000");
+  reopened.close();
+  EXPECT_TRUE(readResultsFile(path).cases.empty());
+}
+
+TEST(ResultsFileTest, RefusesFilesThatAreNotResults) {
+  const auto dir = makeScratchDir("not_results");
+  std::ofstream(dir / "text.h5") << "not HDF5";
+  EXPECT_THROW(readResultsFile(dir / "text.h5"), InputError);
+  EXPECT_THROW(ResultsFile::openForUpdate(dir / "text.h5"), InputError);
+  EXPECT_THROW(readResultsFile(dir / "missing.h5"), InputError);
+  hid_t file = H5Fcreate((dir / "other.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  H5Fclose(file);
+  try {
+    readResultsFile(dir / "other.h5");
+    ADD_FAILURE() << "read a file without the format attribute";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("not a tkasim results file"), std::string::npos);
+  }
+}
+
+TEST(ResultsQueueTest, WritesEveryPushedCaseAndReportsWriteErrors) {
+  const auto path = makeScratchDir("queue") / "study.h5";
+  std::vector<CaseRow> rows;
+  for (int i = 0; i < 20; ++i) rows.push_back(makeRow(i, caseName(i), i, "fixed"));
+  ResultsFile file = ResultsFile::create(path, makeFileInfo("study", "s"), {});
+  file.writeCaseTable(kColumns, rows);
+  ResultsQueue queue(std::move(file));
+  for (int i = 19; i >= 0; --i) {
+    CaseRecord record;
+    record.row = rows[i];
+    record.row.status = CaseStatus::Completed;
+    record.run = makeOscillatorResult(i, 1, 0.2);
+    queue.push(std::move(record));
+  }
+  EXPECT_FALSE(queue.failed());
+  queue.finish().close();
+  const ResultsContents contents = readResultsFile(path);
+  ASSERT_EQ(contents.cases.size(), 20u);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(contents.rows[i].status, CaseStatus::Completed);
+    testing::expectSameChannels(contents.cases.at(caseName(i)).record.run,
+                                makeOscillatorResult(i, 1, 0.2), rows[i].id);
+  }
+
+  // A record the file cannot take (an id that is no HDF5 name) fails the queue.
+  ResultsQueue bad_queue(ResultsFile::openForUpdate(path));
+  CaseRecord bad;
+  bad.row = makeRow(0, "a/b", 0, "fixed");
+  bad_queue.push(bad);
+  EXPECT_THROW(bad_queue.finish(), std::exception);
+}
+
+}  // namespace
+}  // namespace tkasim::study

@@ -1,0 +1,188 @@
+// Studies end to end with analytic case functions: a failing case among good ones, the same
+// file whatever the thread count, and --resume / --rerun-failed completing an interrupted or
+// edited study to exactly the file of an uninterrupted run.
+#include "study/runner/study_runner.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include "study_test_util.hpp"
+
+namespace tkasim::study {
+namespace {
+
+constexpr const char* kStudy = R"(
+name = "analytic"
+[activity]
+duration_s = 1.5
+[baseline]
+label = "reference"
+[[axis]]
+key = "design.insert.tilt_deg"
+values = [0, 2, 5, 7]
+[[axis]]
+key = "design.insert.pivot_ml_mm"
+values = [-5, 5]
+)";
+
+// An oscillator whose amplitude and frequency are the case's tilt and pivot.
+RunResult runAnalytic(const ModelConfig& config) {
+  return testing::makeOscillatorResult(1 + config.design.insert.tilt_deg,
+                                       2 + 0.1 * config.design.insert.pivot_ml_mm,
+                                       config.activity.duration_s);
+}
+
+// The same, but the cases with tilt 5 throw.
+RunResult runAnalyticFailingAtTilt5(const ModelConfig& config) {
+  if (config.design.insert.tilt_deg == 5) throw std::runtime_error("analytic failure at tilt 5");
+  return runAnalytic(config);
+}
+
+ResolvedStudy resolveText(const std::filesystem::path& dir, const std::string& text) {
+  std::ofstream(dir / "study.toml") << text;
+  return resolveStudy(readStudyFile(dir / "study.toml"));
+}
+
+StudyOptions makeOptions(const std::filesystem::path& output, int threads) {
+  StudyOptions options;
+  options.output = output;
+  options.threads = threads;
+  options.progress = ProgressMode::Silent;
+  options.command_line = "study_runner_test";
+  return options;
+}
+
+TEST(StudyRunnerTest, FailingCaseIsRecordedAndTheOthersRun) {
+  const auto dir = testing::makeScratchDir("runner_failing");
+  const ResolvedStudy study = resolveText(dir, kStudy);
+  const StudyReport report =
+      runStudy(study, runAnalyticFailingAtTilt5, makeOptions(dir / "s.h5", 2));
+  EXPECT_EQ(report.case_count, 9u);
+  EXPECT_FALSE(report.allCompleted());
+  ASSERT_EQ(report.failures.size(), 2u);
+  EXPECT_EQ(report.failures[0].id, "c0004");
+  EXPECT_EQ(report.failures[0].status, CaseStatus::Failed);
+  EXPECT_EQ(report.failures[0].message, "analytic failure at tilt 5");
+  EXPECT_EQ(report.failures[1].id, "c0005");
+  const std::string summary = formatReport(report);
+  EXPECT_NE(summary.find("9 cases: 7 completed, 2 did not complete"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("c0005 (tilt_deg=5, pivot_ml_mm=5): failed: analytic failure at tilt 5"),
+            std::string::npos)
+      << summary;
+
+  const ResultsContents contents = readResultsFile(dir / "s.h5");
+  EXPECT_EQ(contents.info.kind, "study");
+  EXPECT_EQ(contents.info.name, "analytic");
+  EXPECT_FALSE(contents.info.finished_utc.empty());
+  EXPECT_EQ(contents.provenance.input_toml, kStudy);
+  EXPECT_EQ(contents.provenance.input_path, (dir / "study.toml").string());
+  EXPECT_EQ(contents.provenance.base_model_toml, study.base_model_toml);
+  EXPECT_EQ(contents.provenance.command_line, "study_runner_test");
+  ASSERT_EQ(contents.rows.size(), 9u);
+  EXPECT_EQ(contents.cases.size(), 9u);
+  for (std::size_t i = 0; i < 9; ++i) {
+    const CaseRow& row = contents.rows[i];
+    const ResolvedCase& c = study.cases[i];
+    EXPECT_EQ(row.id, c.spec.id);
+    EXPECT_EQ(row.label, c.spec.label);
+    EXPECT_EQ(row.hash, c.hash);
+    EXPECT_EQ(row.params, c.params);
+    const StoredCase& stored = contents.cases.at(row.id);
+    EXPECT_EQ(stored.record.model_toml, c.model_toml);
+    if (c.config->design.insert.tilt_deg == 5) {
+      EXPECT_EQ(row.status, CaseStatus::Failed);
+      EXPECT_TRUE(stored.record.run.channels.empty());
+    } else {
+      EXPECT_EQ(row.status, CaseStatus::Completed);
+      testing::expectSameChannels(stored.record.run, runAnalytic(*c.config), row.id);
+    }
+  }
+}
+
+TEST(StudyRunnerTest, SameFileWithOneAndTwoThreads) {
+  const auto dir = testing::makeScratchDir("runner_threads");
+  const ResolvedStudy study = resolveText(dir, kStudy);
+  runStudy(study, runAnalyticFailingAtTilt5, makeOptions(dir / "one.h5", 1));
+  runStudy(study, runAnalyticFailingAtTilt5, makeOptions(dir / "two.h5", 2));
+  testing::expectSameStudy(readResultsFile(dir / "one.h5"), readResultsFile(dir / "two.h5"));
+}
+
+TEST(StudyRunnerTest, RerunFailedCompletesToTheUninterruptedFile) {
+  const auto dir = testing::makeScratchDir("runner_rerun");
+  const ResolvedStudy study = resolveText(dir, kStudy);
+  runStudy(study, runAnalytic, makeOptions(dir / "reference.h5", 2));
+
+  runStudy(study, runAnalyticFailingAtTilt5, makeOptions(dir / "resumed.h5", 2));
+  StudyOptions resume = makeOptions(dir / "resumed.h5", 2);
+  resume.resume = true;
+  // --resume alone keeps the failures: they finished, with the same hash.
+  const StudyReport kept = runStudy(study, runAnalytic, resume);
+  EXPECT_EQ(kept.kept_count, 9u);
+  EXPECT_EQ(kept.summary.outcomes.size(), 0u);
+  EXPECT_EQ(kept.failures.size(), 2u);
+  // --rerun-failed runs exactly those two again.
+  resume.rerun_failed = true;
+  const StudyReport rerun = runStudy(study, runAnalytic, resume);
+  EXPECT_EQ(rerun.kept_count, 7u);
+  ASSERT_EQ(rerun.summary.outcomes.size(), 2u);
+  EXPECT_TRUE(rerun.allCompleted());
+  const ResultsContents resumed = readResultsFile(dir / "resumed.h5");
+  testing::expectSameStudy(readResultsFile(dir / "reference.h5"), resumed);
+  EXPECT_FALSE(resumed.info.resumed_utc.empty());
+  EXPECT_FALSE(resumed.info.finished_utc.empty());
+}
+
+TEST(StudyRunnerTest, ResumeRerunsHalfWrittenAndPendingCases) {
+  const auto dir = testing::makeScratchDir("runner_half_written");
+  const ResolvedStudy study = resolveText(dir, kStudy);
+  runStudy(study, runAnalytic, makeOptions(dir / "reference.h5", 2));
+  runStudy(study, runAnalytic, makeOptions(dir / "killed.h5", 2));
+  // Make the file look like one killed while writing c0002 and before c0006 had finished.
+  {
+    ResultsFile file = ResultsFile::openForUpdate(dir / "killed.h5");
+    file.removeCase("c0006");
+  }
+  hid_t file = H5Fopen((dir / "killed.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  ASSERT_GE(H5Adelete_by_name(file, "/runs/c0002", "complete", H5P_DEFAULT), 0);
+  H5Fclose(file);
+  ASSERT_FALSE(readResultsFile(dir / "killed.h5").cases.at("c0002").complete);
+
+  StudyOptions resume = makeOptions(dir / "killed.h5", 1);
+  resume.resume = true;
+  const StudyReport report = runStudy(study, runAnalytic, resume);
+  EXPECT_EQ(report.kept_count, 7u);
+  ASSERT_EQ(report.summary.outcomes.size(), 2u);
+  EXPECT_EQ(report.summary.outcomes[0].id, "c0002");
+  EXPECT_EQ(report.summary.outcomes[1].id, "c0006");
+  testing::expectSameStudy(readResultsFile(dir / "reference.h5"),
+                           readResultsFile(dir / "killed.h5"));
+}
+
+TEST(StudyRunnerTest, ResumeAfterAnEditRerunsTheChangedCasesOnly) {
+  const auto dir = testing::makeScratchDir("runner_edit");
+  runStudy(resolveText(dir, kStudy), runAnalytic, makeOptions(dir / "edited.h5", 2));
+  // Tilt 7 becomes 6 and the pivot axis loses its second value.
+  std::string edited = kStudy;
+  edited.replace(edited.find("[0, 2, 5, 7]"), 12, "[0, 2, 5, 6]");
+  edited.replace(edited.find("[-5, 5]"), 7, "[-5]");
+  const ResolvedStudy study = resolveText(dir, edited);
+  ASSERT_EQ(study.cases.size(), 5u);
+  StudyOptions resume = makeOptions(dir / "edited.h5", 2);
+  resume.resume = true;
+  const StudyReport report = runStudy(study, runAnalytic, resume);
+  // Kept: baseline, c0000 (0, -5); c0001 and c0002 are now other models; c0003 is tilt 6.
+  EXPECT_EQ(report.kept_count, 2u);
+  EXPECT_EQ(report.summary.outcomes.size(), 3u);
+  runStudy(study, runAnalytic, makeOptions(dir / "reference.h5", 2));
+  const ResultsContents contents = readResultsFile(dir / "edited.h5");
+  EXPECT_EQ(contents.cases.size(), 5u);  // the groups of c0004 ... c0007 are gone
+  EXPECT_EQ(contents.provenance.input_toml, edited);
+  testing::expectSameStudy(readResultsFile(dir / "reference.h5"), contents);
+}
+
+}  // namespace
+}  // namespace tkasim::study
