@@ -12,18 +12,13 @@
 
 #include "engine/contact/contact_law.hpp"
 #include "engine/design/implant_generator.hpp"
+#include "engine/dynamics/rigid_body.hpp"
 #include "engine/model/ligament.hpp"
 #include "engine/model/model_params.hpp"
 
 namespace tkasim {
 
 enum class BodyId { Tibia, Insert, Femur, Patella };
-
-struct RigidBodyInertia {
-  double mass = 0;                  // [kg]
-  Vec3 com_B = Vec3::Zero();        // centre of mass in the body frame [m]
-  Mat3 inertia_com_B = Mat3::Zero();  // about the COM, body axes [kg m^2]
-};
 
 struct ContactPairModel {
   std::string name;

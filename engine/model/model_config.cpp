@@ -286,6 +286,17 @@ ModelConfig loadModelFile(const std::string& path) {
 std::string formatModelToml(const ModelConfig& config, bool withComments) {
   ModelParams m = config;
   std::vector<Field> fields = listFields(m);
+  // TOML needs each table's keys together: group by section, sections in order of appearance.
+  std::vector<std::string> order;
+  auto sectionOf = [](const Field& f) {
+    const auto dot = f.key.rfind('.');
+    return dot == std::string::npos ? std::string() : f.key.substr(0, dot);
+  };
+  for (const Field& f : fields)
+    if (std::find(order.begin(), order.end(), sectionOf(f)) == order.end()) order.push_back(sectionOf(f));
+  std::stable_sort(fields.begin(), fields.end(), [&](const Field& a, const Field& b) {
+    return std::find(order.begin(), order.end(), sectionOf(a)) < std::find(order.begin(), order.end(), sectionOf(b));
+  });
   std::ostringstream out;
   if (withComments) {
     out << "# tkasim model: every parameter with its default. A model file lists only what\n"

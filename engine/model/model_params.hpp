@@ -82,7 +82,7 @@ struct TrochleaParams {
   double width_mm = 36;
   double superior_ml_shift_mm = 0;       // ML shift of the superior end of the groove (+ lateral)
   double inferior_rotation_deg = 0;      // internal rotation of the inferior part
-  double extent_deg = 45;        // half-angle of the groove arc around the trochlear axis
+  double extent_deg = 60;        // half-angle of the groove arc around the trochlear axis
 };
 
 struct PatellaParams {
@@ -152,8 +152,8 @@ struct MusclesParams {
 };
 
 struct ControllerParams {
-  double kp_N_s_per_deg = 200;     // on flexion speed error
-  double ki_N_per_deg = 2000;      // on its integral (the flexion angle error)
+  double kp_N_s_per_deg = 40;      // on flexion speed error
+  double ki_N_per_deg = 1500;      // on its integral (the flexion angle error)
   double kd_N_s2_per_deg = 0.5;    // on its derivative (filtered)
   double derivative_filter_s = 0.01;
   double vm_share_gain_per_mm_s = 0.5;  // VM share rate per mm of patellar ML drift

@@ -14,17 +14,6 @@ const ContactPairModel* findPair(const KneeModel& m, const std::string& surface)
   return nullptr;
 }
 
-void setFreeBody(Eigen::VectorXd& y, int offset, const Pose& X_WB, const RigidBodyInertia& body) {
-  const Vec3 com = X_WB * body.com_B;
-  const Eigen::Quaterniond q(X_WB.R);
-  y.segment<3>(offset) = com;
-  y(offset + 3) = q.w();
-  y(offset + 4) = q.x();
-  y(offset + 5) = q.y();
-  y(offset + 6) = q.z();
-  y.segment<6>(offset + 7).setZero();
-}
-
 }  // namespace
 
 double calcCloudGap(const PointCloud& cloud, const HeightSurface& surface, const Pose& X_WC,
@@ -81,7 +70,7 @@ InitialPose findInitialPose(KneeSystem& system) {
     out.lateral_gap_m = g.y();
   }
   const Pose X_WF = femurPose(height, adduction);
-  setFreeBody(out.y, kFemurState, X_WF, m.femur);
+  setRigidBodyAtRest(out.y.data() + kFemurState, X_WF, m.femur);
 
   // Patella: dome apex over the groove bottom at a point of the trochlear surface that moves
   // along the groove with flexion (10 deg + 0.6 x flexion of the 0..90 deg trochlear arc), its
@@ -125,7 +114,7 @@ InitialPose findInitialPose(KneeSystem& system) {
     }
     out.patella_gap_m = calcCloudGap(*pf->cloud, *pf->surface, patellaPose(offset), X_WF);
   }
-  setFreeBody(out.y, kPatellaState, patellaPose(offset), m.patella);
+  setRigidBodyAtRest(out.y.data() + kPatellaState, patellaPose(offset), m.patella);
 
   // Ligament rest lengths from the reference strains at this pose.
   std::vector<double> lengths = system.calcBundleLengths(t0, out.y.data());

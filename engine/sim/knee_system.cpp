@@ -5,51 +5,10 @@
 #include <cmath>
 
 #include "engine/common/units.hpp"
+#include "engine/sim/flexion_controller.hpp"
 
 namespace tkasim {
 namespace {
-
-Mat3 quatToR(const double* q) {
-  Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
-  return quat.normalized().toRotationMatrix();
-}
-
-BodyMotion freeBodyMotion(const double* y, const RigidBodyInertia& body) {
-  BodyMotion m;
-  m.X_WB.R = quatToR(y + 3);
-  const Vec3 p_WBcm(y[0], y[1], y[2]);
-  const Vec3 v_WBcm(y[7], y[8], y[9]);
-  m.w_WB = Vec3(y[10], y[11], y[12]);
-  const Vec3 com_W = m.X_WB.R * body.com_B;
-  m.X_WB.p = p_WBcm - com_W;
-  m.v_WBo = v_WBcm - m.w_WB.cross(com_W);
-  return m;
-}
-
-// Newton-Euler of a free body: writes ydot for its 13 states. wrench is about the body origin.
-void freeBodyDerivative(const double* y, double* ydot, const RigidBodyInertia& body,
-                        const BodyMotion& motion, const BodyWrench& wrench) {
-  const Vec3 com_W = motion.X_WB.R * body.com_B;
-  const Vec3 force = wrench.force_W + body.mass * Vec3(0, -units::kGravity, 0);
-  // torque about the COM: tau_o + (o - c) x F (gravity acts at the COM: no torque)
-  const Vec3 torque = wrench.torque_W + (-com_W).cross(wrench.force_W);
-  const Mat3 I_W = motion.X_WB.R * body.inertia_com_B * motion.X_WB.R.transpose();
-  const Vec3& w = motion.w_WB;
-  const Vec3 wdot = I_W.ldlt().solve(torque - w.cross(I_W * w));
-  const Eigen::Quaterniond q(y[3], y[4], y[5], y[6]);
-  const Eigen::Quaterniond wq(0, w.x(), w.y(), w.z());
-  const Eigen::Quaterniond qdot = wq * q;
-  for (int i = 0; i < 3; ++i) ydot[i] = y[7 + i];
-  ydot[3] = 0.5 * qdot.w();
-  ydot[4] = 0.5 * qdot.x();
-  ydot[5] = 0.5 * qdot.y();
-  ydot[6] = 0.5 * qdot.z();
-  // keep |q| = 1 without drift: a small pull toward the unit sphere
-  const double qn2 = q.squaredNorm();
-  for (int i = 3; i < 7; ++i) ydot[i] -= 10.0 * (qn2 - 1.0) * y[i];
-  for (int i = 0; i < 3; ++i) ydot[7 + i] = force(i) / body.mass;
-  for (int i = 0; i < 3; ++i) ydot[10 + i] = wdot(i);
-}
 
 // Relative angular velocity w_rel (in T) = fdot z + adot Rz(f) x + rdot Rz(f) Rx(a) y.
 Vec3 calcAngleRates(const JointAngles& j, const Vec3& wRel_T) {
@@ -74,11 +33,11 @@ KneeSystem::KneeSystem(const KneeModel& model, const Activity& activity)
     : model_(model), activity_(activity), contactScratch_(model.contact_pairs.size()) {}
 
 BodyMotion KneeSystem::calcFemurMotion(const double* y) const {
-  return freeBodyMotion(y + kFemurState, model_.femur);
+  return calcRigidBodyMotion(y + kFemurState, model_.femur);
 }
 
 BodyMotion KneeSystem::calcPatellaMotion(const double* y) const {
-  return freeBodyMotion(y + kPatellaState, model_.patella);
+  return calcRigidBodyMotion(y + kPatellaState, model_.patella);
 }
 
 BodyMotion KneeSystem::calcInsertMotion(const BodyMotion& tibia, const double* y) const {
@@ -207,11 +166,10 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
   // Flexion controller: quadriceps force from the flexion speed error.
   const FlexionTarget target = activity_.calcTarget(t);
   const double* c = y + kControlState;
-  const double speedError = flexionRate - target.speed;  // > 0: flexing too fast
-  const double accelEstimate = (flexionRate - c[1]) / m.derivative_filter;
-  const double raw = c[0] + m.kp * speedError + m.kd * (accelEstimate - target.acceleration);
-  const double quad = std::clamp(raw, 0.0, m.quad_max_force);
-  const bool windingUp = (raw >= m.quad_max_force && speedError > 0) || (raw <= 0 && speedError < 0);
+  const FlexionControllerOutput ctl = calcFlexionController(
+      {m.kp, m.ki, m.kd, m.derivative_filter, m.quad_max_force}, c[0], c[1], flexionRate,
+      target.speed, target.acceleration);
+  const double quad = ctl.force;
   const double vmShare = std::clamp(c[2], 0.05, 0.95);
   const double vastiForce = (1 - m.rf_vi_share) * quad;
   const double vmForce = vmShare * vastiForce, vlForce = (1 - vmShare) * vastiForce;
@@ -246,8 +204,8 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
   onFemur.addForceAt(hipSpring, hip_W, femur.X_WB.p);
 
   // Derivatives.
-  freeBodyDerivative(y + kFemurState, ydot + kFemurState, m.femur, femur, onFemur);
-  freeBodyDerivative(y + kPatellaState, ydot + kPatellaState, m.patella, patella, onPatella);
+  calcRigidBodyDerivative(y + kFemurState, ydot + kFemurState, m.femur, femur, onFemur);
+  calcRigidBodyDerivative(y + kPatellaState, ydot + kPatellaState, m.patella, patella, onPatella);
   if (m.mobile_bearing) {
     const Vec3 axis_W = tibia.X_WB.R * Vec3::UnitY();
     const Vec3 pivot_W = tibia.X_WB * m.pivot_T;
@@ -258,8 +216,8 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
   } else {
     ydot[kInsertState] = ydot[kInsertState + 1] = 0;
   }
-  ydot[kControlState] = windingUp ? 0.0 : m.ki * speedError;
-  ydot[kControlState + 1] = (flexionRate - c[1]) / m.derivative_filter;
+  ydot[kControlState] = ctl.integral_rate;
+  ydot[kControlState + 1] = ctl.filter_rate;
   const double mlShift = (femur.X_WB.inverse() * patella.X_WB.p).z();
   const double shareRate = m.vm_share_gain * mlShift;
   ydot[kControlState + 2] = (c[2] >= 0.95 && shareRate > 0) || (c[2] <= 0.05 && shareRate < 0) ? 0.0 : shareRate;
@@ -278,7 +236,7 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
     snap->flexion_rate = flexionRate;
     snap->target = target;
     snap->quad_force = quad;
-    snap->quad_saturated = raw >= m.quad_max_force;
+    snap->quad_saturated = ctl.saturated;
     snap->vm_force = vmForce;
     snap->vl_force = vlForce;
     snap->rf_vi_force = rfviForce;

@@ -1,0 +1,94 @@
+// Model files: defaults round trip, and bad input named by file, line and key.
+#include "engine/model/model_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "engine/common/input_error.hpp"
+#include "engine/model/knee_model.hpp"
+
+namespace tkasim {
+namespace {
+
+std::string errorOf(const std::string& text) {
+  try {
+    const ModelConfig c = parseModelText(text, "bad.toml");
+    KneeModel::build(c);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ModelConfig, DefaultsRoundTripThroughTheirTomlText) {
+  const std::string text = formatModelToml(defaultModelConfig(), true);
+  const ModelConfig parsed = parseModelText(text, "defaults.toml");
+  EXPECT_EQ(formatModelToml(parsed, false), formatModelToml(defaultModelConfig(), false));
+  EXPECT_NE(text.find("# sagittal radius, distal arc [mm]"), std::string::npos);
+}
+
+TEST(ModelConfig, AFileListsOnlyWhatDiffers) {
+  const ModelConfig c = parseModelText("[design.insert]\ntilt_deg = 7\n", "m.toml");
+  EXPECT_EQ(c.design.insert.tilt_deg, 7.0);
+  EXPECT_EQ(c.design.femur.medial.distal_radius_mm, defaultModelConfig().design.femur.medial.distal_radius_mm);
+}
+
+TEST(ModelConfig, UnknownKeyNamesFileLineAndKey) {
+  const std::string e = errorOf("name = \"x\"\n\n[design.insert]\ntilt_degs = 7\n");
+  EXPECT_NE(e.find("bad.toml:4"), std::string::npos) << e;
+  EXPECT_NE(e.find("design.insert.tilt_degs"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(ModelConfig, WrongTypeAndOutOfRangeAreErrors) {
+  std::string e = errorOf("[subject]\nbody_mass_kg = \"heavy\"\n");
+  EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a number"), std::string::npos) << e;
+  e = errorOf("[design.femur.medial]\ndistal_radius_mm = -3\n");
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  EXPECT_NE(e.find("design.femur.medial.distal_radius_mm"), std::string::npos) << e;
+  e = errorOf("[design.insert]\nbearing = \"floating\"\n");
+  EXPECT_NE(e.find("not allowed"), std::string::npos) << e;
+  e = errorOf("[design.insert\ntilt_deg = 3\n");
+  EXPECT_NE(e.find("TOML syntax error"), std::string::npos) << e;
+}
+
+TEST(ModelConfig, ContactPairNamingAMissingSurfaceIsAnError) {
+  const std::string e = errorOf("[contact.third_condyle]\ncloud = \"femur.medial_condyle\"\nsurface = \"insert.third_plateau\"\n");
+  EXPECT_NE(e.find("missing surface"), std::string::npos) << e;
+  EXPECT_NE(e.find("contact.third_condyle.surface"), std::string::npos) << e;
+}
+
+TEST(ModelConfig, KeyPathsForStudies) {
+  EXPECT_TRUE(isModelKey("design.posterior_cam.post_ap_mm"));
+  EXPECT_TRUE(isModelKey("ligaments.MCLs.reference_strain"));
+  EXPECT_TRUE(isModelKey("contact.medial_tf.friction"));
+  EXPECT_FALSE(isModelKey("design.posterior_cam.post_ap"));
+  EXPECT_FALSE(isModelKey("design"));
+  toml::table t{{"v", 0.5}};
+  EXPECT_NO_THROW(checkModelValue("design.insert.medial.sagittal_conformity", *t.get("v")));
+  toml::table bad{{"v", 5.0}};
+  EXPECT_THROW(checkModelValue("design.insert.medial.sagittal_conformity", *bad.get("v")), InputError);
+}
+
+TEST(ModelConfig, ImportedGeometryRoundTripsAndReplacesGeneratedGeometry) {
+  const std::string text =
+      "[geometry.surfaces.\"insert.medial_plateau\"]\nbody = \"insert\"\norigin_mm = [0.0, 0.0, -25.0]\n"
+      "rotation_deg = [0.0, 0.0, 0.0]\ndegree = 2\ncentre_mm = [0.0, 0.0]\nscale_mm = [20.0, 15.0]\n"
+      "coefficients_mm = [0.0, 0.0, 2.0, 0.0, 0.0, 3.0]\nhull_mm = [[-20.0, -15.0], [20.0, -15.0], [20.0, 15.0], [-20.0, 15.0]]\n";
+  const ModelConfig c = parseModelText(text, "imp.toml");
+  ASSERT_EQ(c.geometry.surfaces.size(), 1u);
+  const ModelConfig again = parseModelText(formatModelToml(c, false), "again.toml");
+  EXPECT_EQ(formatModelToml(again, false), formatModelToml(c, false));
+  const KneeModel m = KneeModel::build(c);
+  const HeightSurface* s = m.geometry.findSurface("insert.medial_plateau");
+  ASSERT_NE(s, nullptr);
+  EXPECT_NEAR(s->calcHeight(0.02, 0.0), 0.003, 1e-12);  // 3 mm at s = 1
+  // A clockwise hull is rejected with its key.
+  std::string bad = text;
+  bad.replace(bad.find("hull_mm"), std::string::npos, "hull_mm = [[-20.0, -15.0], [-20.0, 15.0], [20.0, 15.0], [20.0, -15.0]]\n");
+  const std::string e = errorOf(bad);
+  EXPECT_NE(e.find("geometry.surfaces.insert.medial_plateau"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace tkasim
