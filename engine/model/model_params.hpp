@@ -82,7 +82,7 @@ struct TrochleaParams {
   double width_mm = 36;
   double superior_ml_shift_mm = 0;       // ML shift of the superior end of the groove (+ lateral)
   double inferior_rotation_deg = 0;      // internal rotation of the inferior part
-  double extent_deg = 60;        // half-angle of the groove arc around the trochlear axis
+  double extent_deg = 75;        // half-angle of the groove arc around the trochlear axis
 };
 
 struct PatellaParams {
@@ -148,7 +148,7 @@ struct MusclesParams {
   double wrap_onset_deg = 60;
   double wrap_blend_deg = 20;
   double hamstrings_force_N = 100;  // constant force
-  double quadriceps_max_force_N = 5572;
+  double quadriceps_max_force_N = 7200;  // eccentric: ~1.3 x the isometric sum 5572 N
 };
 
 struct ControllerParams {

@@ -175,7 +175,7 @@ std::vector<Field> listFields(ModelParams& m) {
   f.num("muscles.wrap_onset_deg", mu.wrap_onset_deg, "deg", 0, 180, "flexion beyond which the quadriceps wrap over the femur");
   f.num("muscles.wrap_blend_deg", mu.wrap_blend_deg, "deg", 0.1, 60, "flexion range over which the wrap engages");
   f.num("muscles.hamstrings_force_N", mu.hamstrings_force_N, "N", 0, 1e4, "constant hamstrings force");
-  f.num("muscles.quadriceps_max_force_N", mu.quadriceps_max_force_N, "N", 1, 1e5, "cap of the controller's quadriceps force");
+  f.num("muscles.quadriceps_max_force_N", mu.quadriceps_max_force_N, "N", 1, 1e5, "cap of the controller's quadriceps force (default: 1.3 x the isometric sum of the heads, since the quadriceps work eccentrically in a bend)");
 
   ControllerParams& c = m.controller;
   f.num("controller.kp_N_s_per_deg", c.kp_N_s_per_deg, "N s/deg", 0, 1e6, "gain on the flexion speed error");

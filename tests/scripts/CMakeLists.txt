@@ -1,0 +1,6 @@
+# The Python analysis scripts, on synthetic fixtures and on a real `tkasim run` file.
+add_test(NAME python_scripts_fixtures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_scripts.sh)
+add_test(NAME python_scripts_real_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_results_test.sh $<TARGET_FILE:tkasim>
+                 ${CMAKE_CURRENT_BINARY_DIR}/real_run)
+set_tests_properties(python_scripts_fixtures python_scripts_real_run PROPERTIES TIMEOUT 600)
