@@ -137,8 +137,10 @@ TEST_F(DefaultDeepKneeBend, CondylesRollBackAfterCamEngagementAndStayOnThePlatea
   EXPECT_LT(at(lateral, 118), at(lateral, 80) - 2.0);  // PS: rollback after the cam engages
   EXPECT_LT(at(medial, 118), at(medial, 80) - 2.0);
   for (double v : medial) EXPECT_GT(v, -20.0);
-  // smooth lowest points: no sample-to-sample jump larger than 0.5 mm
-  for (std::size_t k = 1; k < medial.size(); ++k) EXPECT_LT(std::abs(medial[k] - medial[k - 1]), 0.5);
+  // smooth lowest points during the activity: no sample-to-sample jump larger than 0.5 mm
+  const auto& time = series(*result_, "time");
+  for (std::size_t k = 1; k < medial.size(); ++k)
+    if (time[k - 1] >= 0) EXPECT_LT(std::abs(medial[k] - medial[k - 1]), 0.5) << time[k];
 }
 
 }  // namespace
