@@ -5,3 +5,8 @@ tkasim_add_test(results_file_test SOURCES results_file_test.cpp LIBS tkasim_stud
 tkasim_add_test(case_runner_test SOURCES case_runner_test.cpp LIBS tkasim_study)
 tkasim_add_test(resolved_study_test SOURCES resolved_study_test.cpp LIBS tkasim_study)
 tkasim_add_test(study_runner_test SOURCES study_runner_test.cpp LIBS tkasim_study)
+tkasim_add_test(shipped_studies_test SOURCES shipped_studies_test.cpp LIBS tkasim_study)
+# Runs the built `tkasim` (real simulations of short activities).
+tkasim_add_test(tkasim_cli_test SOURCES tkasim_cli_test.cpp LIBS tkasim_study)
+target_compile_definitions(tkasim_cli_test PRIVATE TKASIM_EXECUTABLE="$<TARGET_FILE:tkasim>")
+add_dependencies(tkasim_cli_test tkasim)

@@ -1,0 +1,242 @@
+// The `tkasim` program as a user runs it: exit codes, messages, no half files, dry runs, and a
+// study killed with SIGKILL in the middle that --resume completes to the uninterrupted result.
+// These tests run real simulations (short activities) through the built binary.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "engine/model/model_config.hpp"
+#include "study_test_util.hpp"
+
+namespace tkasim::study {
+namespace {
+
+// tkasim holds an HDF5 lock on the file it writes; this test reads such files while it runs.
+const bool kNoFileLocking = [] { return setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1) == 0; }();
+
+struct Process {
+  pid_t pid = -1;
+  std::filesystem::path out, err;
+};
+
+// Starts tkasim with args in folder dir; stdout and stderr go to files there.
+Process startTkasim(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                    const std::string& log_name) {
+  Process process{-1, dir / (log_name + ".out"), dir / (log_name + ".err")};
+  std::vector<std::string> argv_strings = {TKASIM_EXECUTABLE};
+  argv_strings.insert(argv_strings.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& arg : argv_strings) argv.push_back(arg.data());
+  argv.push_back(nullptr);
+  process.pid = fork();
+  if (process.pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(127);
+    if (!std::freopen(process.out.c_str(), "w", stdout)) _exit(127);
+    if (!std::freopen(process.err.c_str(), "w", stderr)) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return process;
+}
+
+constexpr int kTimedOut = -1000;
+
+// Exit code, -signal when killed, or kTimedOut (after killing it) when the process runs longer
+// than the limit: a hung simulation fails the test instead of stalling it.
+int waitFor(const Process& process, std::chrono::seconds limit = std::chrono::seconds(240)) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  int status = 0;
+  while (true) {
+    const pid_t done = waitpid(process.pid, &status, WNOHANG);
+    if (done == process.pid) return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
+    if (done < 0) return kTimedOut;
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(process.pid, SIGKILL);
+      waitpid(process.pid, &status, 0);
+      return kTimedOut;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+std::string readText(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+struct Outcome {
+  int exit_code;
+  std::string out, err;
+};
+
+Outcome runTkasim(const std::vector<std::string>& args, const std::filesystem::path& dir,
+                  const std::string& log_name = "tkasim") {
+  const Process process = startTkasim(args, dir, log_name);
+  const int code = waitFor(process);
+  return {code, readText(process.out), readText(process.err)};
+}
+
+std::size_t countComplete(const ResultsContents& contents) {
+  std::size_t count = 0;
+  for (const auto& [id, stored] : contents.cases) count += stored.complete ? 1 : 0;
+  return count;
+}
+
+// Short activities, so that each case takes about a second.
+constexpr const char* kTinyStudy = R"(
+name = "tiny"
+[activity]
+duration_s = 0.4
+settle_s = 0.1
+[[axis]]
+key = "design.insert.tilt_deg"
+values = [0, 1, 2, 3, 4, 5, 6, 7]
+)";
+
+TEST(TkasimCliTest, RunRejectsABadModelWithoutWritingAFile) {
+  const auto dir = testing::makeScratchDir("cli_bad_model");
+  std::ofstream(dir / "bad.toml") << "[design.insert]\n\ntilt_deg = 99\n";
+  const Outcome outcome = runTkasim({"run", "bad.toml", "-o", "out/bad.h5"}, dir);
+  EXPECT_EQ(outcome.exit_code, 2);
+  EXPECT_NE(outcome.err.find("bad.toml:3: key 'design.insert.tilt_deg'"), std::string::npos)
+      << outcome.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "a folder or file was written";
+  EXPECT_FALSE(std::filesystem::exists(dir / "results"));
+}
+
+TEST(TkasimCliTest, RunWritesAStudyOfOneCase) {
+  const auto dir = testing::makeScratchDir("cli_run");
+  std::ofstream(dir / "short.toml") << "[activity]\nduration_s = 0.2\nsettle_s = 0.05\n";
+  const Outcome outcome = runTkasim({"run", "short.toml"}, dir);
+  ASSERT_TRUE(std::filesystem::exists(dir / "results" / "short.h5")) << outcome.err;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "results")) {
+    EXPECT_EQ(entry.path().filename(), "short.h5") << "a temporary file was left";
+  }
+  const ResultsContents contents = readResultsFile(dir / "results" / "short.h5");
+  EXPECT_EQ(contents.info.kind, "run");
+  EXPECT_EQ(contents.info.name, "short");
+  EXPECT_FALSE(contents.info.finished_utc.empty());
+  EXPECT_EQ(contents.provenance.input_toml, "[activity]\nduration_s = 0.2\nsettle_s = 0.05\n");
+  ASSERT_EQ(contents.rows.size(), 1u);
+  EXPECT_EQ(contents.rows[0].id, "c0000");
+  ASSERT_TRUE(contents.cases.at("c0000").complete);
+  const CaseStatus status = contents.rows[0].status;
+  EXPECT_EQ(outcome.exit_code, status == CaseStatus::Completed ? 0 : 1)
+      << toString(status) << ": " << contents.rows[0].message;
+  const ModelConfig config =
+      parseModelText(contents.cases.at("c0000").record.model_toml, "model_toml");
+  EXPECT_EQ(config.activity.duration_s, 0.2);
+}
+
+TEST(TkasimCliTest, DefaultsPrintsAModelFileThatReadsBackAsTheDefaults) {
+  const auto dir = testing::makeScratchDir("cli_defaults");
+  const Outcome outcome = runTkasim({"defaults"}, dir);
+  EXPECT_EQ(outcome.exit_code, 0);
+  EXPECT_EQ(outcome.out, formatModelToml(defaultModelConfig(), true));
+  const ModelConfig parsed = parseModelText(outcome.out, "tkasim defaults");
+  EXPECT_EQ(formatModelToml(parsed, false), formatModelToml(defaultModelConfig(), false));
+}
+
+TEST(TkasimCliTest, StudyDryRunListsTheCasesAndWritesNothing) {
+  const auto dir = testing::makeScratchDir("cli_dry_run");
+  std::ofstream(dir / "tiny.toml") << kTinyStudy;
+  const Outcome outcome = runTkasim({"study", "tiny.toml", "--dry-run"}, dir);
+  EXPECT_EQ(outcome.exit_code, 0) << outcome.err;
+  EXPECT_NE(outcome.out.find("c0007"), std::string::npos) << outcome.out;
+  EXPECT_NE(outcome.out.find("design.insert.tilt_deg = 7"), std::string::npos) << outcome.out;
+  EXPECT_NE(outcome.out.find("\n8 cases\n"), std::string::npos) << outcome.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "results"));
+}
+
+TEST(TkasimCliTest, StudyErrorsExitWithTwo) {
+  const auto dir = testing::makeScratchDir("cli_study_errors");
+  std::ofstream(dir / "bad.toml")
+      << "[[axis]]\nkey = \"design.insert.tilt_deg\"\nvalues = [0, 70]\n";
+  const Outcome bad = runTkasim({"study", "bad.toml"}, dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("bad.toml:3: key 'design.insert.tilt_deg'"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "results"));
+
+  std::ofstream(dir / "tiny.toml") << kTinyStudy;
+  std::ofstream(dir / "existing.h5") << "precious";
+  const Outcome existing = runTkasim({"study", "tiny.toml", "-o", "existing.h5"}, dir);
+  EXPECT_EQ(existing.exit_code, 2);
+  EXPECT_NE(existing.err.find("--resume"), std::string::npos) << existing.err;
+  EXPECT_EQ(readText(dir / "existing.h5"), "precious");
+}
+
+TEST(TkasimCliTest, KilledStudyResumesToTheUninterruptedResult) {
+  ASSERT_TRUE(kNoFileLocking);
+  const auto dir = testing::makeScratchDir("cli_kill_resume");
+  std::ofstream(dir / "tiny.toml") << kTinyStudy;
+
+  const Outcome reference =
+      runTkasim({"study", "tiny.toml", "-o", "reference.h5", "--threads", "1"}, dir, "reference");
+  ASSERT_NE(reference.exit_code, kTimedOut) << "the tiny study took longer than 4 minutes";
+  ASSERT_TRUE(reference.exit_code == 0 || reference.exit_code == 1) << reference.err;
+  const ResultsContents expected = readResultsFile(dir / "reference.h5");
+  ASSERT_EQ(countComplete(expected), 8u);
+
+  // Kill the second run as soon as its file holds a finished case.
+  const Process killed =
+      startTkasim({"study", "tiny.toml", "-o", "killed.h5", "--threads", "2"}, dir, "killed");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  std::size_t complete_before_kill = 0;
+  int status = 0;
+  bool ended_early = false;
+  while (complete_before_kill == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (waitpid(killed.pid, &status, WNOHANG) == killed.pid) {
+      ended_early = true;
+      break;
+    }
+    if (!std::filesystem::exists(dir / "killed.h5")) continue;
+    try {
+      complete_before_kill = countComplete(readResultsFile(dir / "killed.h5", false));
+    } catch (const std::exception&) {
+      // read while the writer was in the middle of a write: try again
+    }
+  }
+  ASSERT_FALSE(ended_early) << "the study ended before it could be killed: "
+                            << readText(killed.err);
+  ASSERT_EQ(kill(killed.pid, SIGKILL), 0);
+  ASSERT_EQ(waitFor(killed), -SIGKILL);
+  ASSERT_GT(complete_before_kill, 0u) << "no case finished within 4 minutes";
+
+  // A valid file with the finished cases, equal to those of the uninterrupted run.
+  const ResultsContents interrupted = readResultsFile(dir / "killed.h5");
+  EXPECT_TRUE(interrupted.info.finished_utc.empty());
+  const std::size_t complete = countComplete(interrupted);
+  EXPECT_GE(complete, complete_before_kill);
+  EXPECT_LT(complete, 8u) << "every case had finished: the kill came too late to test anything";
+  for (const auto& [id, stored] : interrupted.cases) {
+    if (!stored.complete) continue;
+    const StoredCase& reference_case = expected.cases.at(id);
+    EXPECT_EQ(stored.record.row.hash, reference_case.record.row.hash) << id;
+    EXPECT_EQ(stored.record.row.status, reference_case.record.row.status) << id;
+    testing::expectSameChannels(stored.record.run, reference_case.record.run, id);
+  }
+
+  const Outcome resumed = runTkasim(
+      {"study", "tiny.toml", "-o", "killed.h5", "--resume", "--threads", "1"}, dir, "resumed");
+  EXPECT_EQ(resumed.exit_code, reference.exit_code) << resumed.err;
+  EXPECT_NE(resumed.out.find(std::to_string(complete) + " kept from the existing file"),
+            std::string::npos)
+      << resumed.out;
+  const ResultsContents completed = readResultsFile(dir / "killed.h5");
+  EXPECT_FALSE(completed.info.finished_utc.empty());
+  testing::expectSameStudy(expected, completed);
+}
+
+}  // namespace
+}  // namespace tkasim::study
