@@ -30,3 +30,4 @@ add_executable(tkasim
   cli/defaults_command.cpp
 )
 target_link_libraries(tkasim PRIVATE tkasim_study CLI11::CLI11)
+add_subdirectory(geometry)

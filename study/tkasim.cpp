@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "study/cli/defaults_command.hpp"
+#include "study/cli/geometry_command.hpp"
 #include "study/cli/run_command.hpp"
 #include "study/cli/study_command.hpp"
 
@@ -15,6 +16,7 @@ int main(int argc, char** argv) {
   tkasim::study::cli::addRunCommand(app);
   tkasim::study::cli::addStudyCommand(app);
   tkasim::study::cli::addDefaultsCommand(app);
+  tkasim::study::cli::addGeometryCommand(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

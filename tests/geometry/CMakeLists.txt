@@ -1,0 +1,8 @@
+# tests of study/geometry and `tkasim geometry` (CAD meshes and OpenSim ligaments as model-file
+# sections), on analytic meshes and the shared DM implant (../shared/data/dm_tka)
+tkasim_add_test(component_placement_test SOURCES component_placement_test.cpp LIBS tkasim_study tkasim_engine)
+tkasim_add_test(dm_geometry_test SOURCES dm_geometry_test.cpp LIBS tkasim_study tkasim_engine)
+tkasim_add_test(ligament_import_test SOURCES ligament_import_test.cpp LIBS tkasim_study tkasim_engine)
+tkasim_add_test(dm_model_test SOURCES dm_model_test.cpp LIBS tkasim_study tkasim_engine)
+# dm_model_test regenerates studies/models/dm_cr.toml with this build's tkasim.
+add_dependencies(dm_model_test tkasim)
