@@ -5,32 +5,6 @@
 #include "engine/common/input_error.hpp"
 
 namespace tkasim {
-namespace {
-constexpr double kReferenceDepth = 1e-3;  // d0 of the power law [m]
-}
-
-double ContactLaw::calcFoundationStiffness() const {
-  const double nu = poissons_ratio;
-  return youngs_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / thickness;
-}
-
-// The exponents of the original model (m = 1, 2) avoid std::pow (the contact hot path).
-double ContactLaw::calcPressure(double d) const {
-  if (kind == ContactLawKind::ElasticFoundation) return calcFoundationStiffness() * d;
-  const double x = d / kReferenceDepth;
-  if (power_exponent == 1.0) return power_stiffness * x;
-  if (power_exponent == 2.0) return power_stiffness * (x * x);
-  return power_stiffness * std::pow(x, power_exponent);
-}
-
-double ContactLaw::calcEnergyDensity(double d) const {
-  if (kind == ContactLawKind::ElasticFoundation) return 0.5 * calcFoundationStiffness() * d * d;
-  const double x = d / kReferenceDepth;
-  const double scale = power_stiffness * kReferenceDepth;
-  if (power_exponent == 1.0) return scale * (x * x) / 2.0;
-  if (power_exponent == 2.0) return scale * (x * x * x) / 3.0;
-  return scale * std::pow(x, power_exponent + 1.0) / (power_exponent + 1.0);
-}
 
 void ContactLaw::validate() const {
   // Written so that NaN fails every check; infinities are rejected as well.

@@ -9,6 +9,8 @@
 // velocity tangent to the surface [m/s].
 #pragma once
 
+#include <cmath>
+
 namespace tkasim {
 
 enum class ContactLawKind { ElasticFoundation, PowerLaw };
@@ -24,11 +26,30 @@ struct ContactLaw {
   double friction = 0.04;          // mu [-], CoCr on UHMWPE 0.04-0.1
   double slip_velocity = 1e-3;     // v_reg [m/s], regularisation of friction near zero sliding
 
-  // Pressure p(d) [Pa] for d > 0, and the energy density integral_0^d p(s) ds [J/m^2].
-  double calcPressure(double d) const;
-  double calcEnergyDensity(double d) const;
+  static constexpr double kPowerLawReferenceDepth = 1e-3;  // d0 of the power law [m]
+
+  // Pressure p(d) [Pa] for d > 0, and the energy density integral_0^d p(s) ds [J/m^2]. Inline
+  // for the contact hot path; the exponents of the original model (m = 1, 2) avoid std::pow.
+  double calcPressure(double d) const {
+    if (kind == ContactLawKind::ElasticFoundation) return calcFoundationStiffness() * d;
+    const double x = d / kPowerLawReferenceDepth;
+    if (power_exponent == 1.0) return power_stiffness * x;
+    if (power_exponent == 2.0) return power_stiffness * (x * x);
+    return power_stiffness * std::pow(x, power_exponent);
+  }
+  double calcEnergyDensity(double d) const {
+    if (kind == ContactLawKind::ElasticFoundation) return 0.5 * calcFoundationStiffness() * d * d;
+    const double x = d / kPowerLawReferenceDepth;
+    const double scale = power_stiffness * kPowerLawReferenceDepth;
+    if (power_exponent == 1.0) return scale * (x * x) / 2.0;
+    if (power_exponent == 2.0) return scale * (x * x * x) / 3.0;
+    return scale * std::pow(x, power_exponent + 1.0) / (power_exponent + 1.0);
+  }
   // Elastic-foundation modulus E(1-nu)/((1+nu)(1-2nu)) / t [Pa/m].
-  double calcFoundationStiffness() const;
+  double calcFoundationStiffness() const {
+    const double nu = poissons_ratio;
+    return youngs_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu)) / thickness;
+  }
   // Throws InputError naming the bad field.
   void validate() const;
 };

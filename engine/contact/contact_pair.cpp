@@ -8,10 +8,79 @@
 
 namespace tkasim {
 namespace {
-// Points are processed in blocks: pass 1 transforms a block and rejects the points that cannot
-// touch (global height bound, the grid cell's linear bound, the hull); pass 2 evaluates h and
-// its gradient for the remaining candidates in one vectorisable batch; pass 3 applies the law.
+// Points are processed in blocks of kBlock:
+//   pass 1 transforms a block into S and keeps the candidates that may touch (below the global
+//          height bound and the grid cell's linear bound, inside the hull);
+//   pass 2 evaluates h and its gradient for all candidates in one batch;
+//   pass 3 applies the law to the candidates two at a time (SIMD lanes), a candidate with
+//          d <= 0 contributing exactly nothing, and sums into two-lane accumulators.
+// Summation order depends only on the cloud, never on threads: results are deterministic.
 constexpr int kBlock = 64;
+using Pair = Eigen::Array2d;
+
+struct Frame {     // the per-call constants of pass 3, in S
+  Vec3 a_S, dw_S;  // v_rel(p_S) = a_S + dw_S x p_S [m/s]
+  double kEF, damping, friction, vreg2;
+};
+
+struct Sums {  // two-lane partial sums of pass 3
+  Pair fx = Pair::Zero(), fy = Pair::Zero(), fz = Pair::Zero();
+  Pair mx = Pair::Zero(), my = Pair::Zero(), mz = Pair::Zero();
+  Pair cx = Pair::Zero(), cy = Pair::Zero(), cz = Pair::Zero();
+  Pair normal = Pair::Zero(), area = Pair::Zero(), energy = Pair::Zero();
+  Pair maxDepth = Pair::Zero(), count = Pair::Zero();
+};
+
+// Pass 3 on candidates [0, m) of a block (m even: the caller pads with a non-touching copy).
+template <bool kLinearEF>
+void accumulateForces(const ContactLaw& law, const Frame& fr, std::size_t m, const double* cu,
+                      const double* cv, const double* cy, const double* ca, const double* ch,
+                      const double* chu, const double* chv, Sums& S) {
+  for (std::size_t r = 0; r < m; r += 2) {
+    const Pair u = Eigen::Map<const Pair>(cu + r), v = Eigen::Map<const Pair>(cv + r);
+    const Pair y = Eigen::Map<const Pair>(cy + r), A = Eigen::Map<const Pair>(ca + r);
+    const Pair h = Eigen::Map<const Pair>(ch + r);
+    const Pair gx = -Eigen::Map<const Pair>(chu + r), gz = -Eigen::Map<const Pair>(chv + r);
+    const Pair d = (h - y).max(0.0);  // penetration; 0 for a candidate that does not touch
+    const Pair touching = ((h - y) > 0.0).cast<double>();
+    Pair pressure, energy;
+    if constexpr (kLinearEF) {
+      pressure = fr.kEF * d;
+      energy = 0.5 * fr.kEF * d * d;
+    } else {
+      pressure = d.unaryExpr([&law](double x) { return law.calcPressure(x); });
+      energy = d.unaryExpr([&law](double x) { return law.calcEnergyDensity(x); });
+    }
+    // v_rel = a_S + dw_S x p_S with p_S = (u, y, v)
+    const Pair vx = fr.a_S.x() + (fr.dw_S.y() * v - fr.dw_S.z() * y);
+    const Pair vy = fr.a_S.y() + (fr.dw_S.z() * u - fr.dw_S.x() * v);
+    const Pair vz = fr.a_S.z() + (fr.dw_S.x() * y - fr.dw_S.y() * u);
+    const Pair gv = gx * vx + vy + gz * vz;  // g . v_rel = -d_dot
+    const Pair g2 = gx * gx + 1.0 + gz * gz;
+    // Normal force p A max(0, 1 + c d_dot) along g, and its magnitude.
+    const Pair fScale = pressure * A * (1.0 - fr.damping * gv).max(0.0);
+    const Pair fn = fScale * g2.sqrt();
+    // Sliding velocity tangent to the surface and the regularised Coulomb coefficient.
+    const Pair w = gv / g2;
+    const Pair tx = vx - w * gx, ty = vy - w, tz = vz - w * gz;
+    const Pair mu = fr.friction * fn / (tx * tx + ty * ty + tz * tz + fr.vreg2).sqrt();
+    const Pair fx = fScale * gx - mu * tx, fy = fScale - mu * ty, fz = fScale * gz - mu * tz;
+    S.fx += fx;
+    S.fy += fy;
+    S.fz += fz;
+    S.mx += y * fz - v * fy;  // p_S x f
+    S.my += v * fx - u * fz;
+    S.mz += u * fy - y * fx;
+    S.cx += fn * u;  // centre of pressure on the surface: (u, h, v) weighted by |F_n|
+    S.cy += fn * h;
+    S.cz += fn * v;
+    S.normal += fn;
+    S.area += A * touching;
+    S.energy += A * energy;
+    S.maxDepth = S.maxDepth.max(d);
+    S.count += touching;
+  }
+}
 }  // namespace
 
 ContactPairResult evaluateContactPair(const PointCloud& cloud, const HeightSurface& surface,
@@ -33,25 +102,19 @@ ContactPairResult evaluateContactPair(const PointCloud& cloud, const HeightSurfa
   const Vec3 dw_W = motion_C.w_WB - motion_B.w_WB;
   const Vec3 vC_at_S = motion_C.calcPointVelocity(p_WS);
   const Vec3 vB_at_S = motion_B.calcPointVelocity(p_WS);
-  const Vec3 a_S = X_SW.R * (vC_at_S - vB_at_S);
-  const Vec3 dw_S = X_SW.R * dw_W;
-
-  Vec3 force_S = Vec3::Zero(), moment_S = Vec3::Zero(), copSum = Vec3::Zero();
-  ContactSummary& sum = result.summary;
-  const double vreg2 = law.slip_velocity * law.slip_velocity;
+  const Frame frame{X_SW.R * (vC_at_S - vB_at_S),
+                    X_SW.R * dw_W,
+                    law.calcFoundationStiffness(),
+                    law.damping,
+                    law.friction,
+                    law.slip_velocity * law.slip_velocity};
   const bool linearEF = law.kind == ContactLawKind::ElasticFoundation;
-  const double kEF = law.calcFoundationStiffness();
+  Sums sums;
+
+  // Candidates of one block; one spare slot for padding to an even count.
+  double cu[kBlock + 1], cv[kBlock + 1], cy[kBlock + 1], ca[kBlock + 1];
+  double ch[kBlock + 1], chu[kBlock + 1], chv[kBlock + 1];
   const std::size_t n = cloud.p_B.size();
-
-  const double damping = law.damping, friction = law.friction;
-  double normalForce = 0.0, contactArea = 0.0, maxPenetration = 0.0, elasticEnergy = 0.0;
-  int pointsInContact = 0;
-
-  // Per block: candidates c*[q], q < m, and penetrating points p*[r], r < c.
-  double cu[kBlock], cv[kBlock], cy[kBlock], ca[kBlock], ch[kBlock], chu[kBlock], chv[kBlock];
-  double pd[kBlock], pu[kBlock], pv[kBlock], py[kBlock], ph[kBlock], pgx[kBlock], pgz[kBlock],
-      pa[kBlock];
-  double pressure[kBlock], energy[kBlock], fnormal[kBlock], fx[kBlock], fy[kBlock], fz[kBlock];
   for (std::size_t base = 0; base < n; base += kBlock) {
     const std::size_t end = std::min(n, base + kBlock);
     // Pass 1: transform and reject.
@@ -79,67 +142,34 @@ ContactPairResult evaluateContactPair(const PointCloud& cloud, const HeightSurfa
     surface.height().calcValuesAndGradients(
         std::span<const double>(cu, m), std::span<const double>(cv, m), std::span<double>(ch, m),
         std::span<double>(chu, m), std::span<double>(chv, m));
-    // Pass 3: the force law. The penetrating points are packed into contiguous arrays so that
-    // the loops below are branch-free and vectorise (square roots and divisions included).
-    std::size_t c = 0;
-    for (std::size_t q = 0; q < m; ++q) {
-      const double d = ch[q] - cy[q];
-      if (d <= 0) continue;
-      pd[c] = d;
-      pu[c] = cu[q];
-      pv[c] = cv[q];
-      py[c] = cy[q];
-      ph[c] = ch[q];
-      pgx[c] = -chu[q];
-      pgz[c] = -chv[q];
-      pa[c] = ca[q];
-      ++c;
+    // Pass 3: an odd count is padded with a copy of the last candidate moved 1 m above the
+    // surface, which contributes exactly zero.
+    if (m % 2 == 1) {
+      cu[m] = cu[m - 1];
+      cv[m] = cv[m - 1];
+      ca[m] = ca[m - 1];
+      ch[m] = ch[m - 1];
+      chu[m] = chu[m - 1];
+      chv[m] = chv[m - 1];
+      cy[m] = ch[m - 1] + 1.0;
+      ++m;
     }
-    if (c == 0) continue;
     if (linearEF) {
-      for (std::size_t r = 0; r < c; ++r) pressure[r] = kEF * pd[r];
-      for (std::size_t r = 0; r < c; ++r) energy[r] = 0.5 * kEF * pd[r] * pd[r];
+      accumulateForces<true>(law, frame, m, cu, cv, cy, ca, ch, chu, chv, sums);
     } else {
-      for (std::size_t r = 0; r < c; ++r) pressure[r] = law.calcPressure(pd[r]);
-      for (std::size_t r = 0; r < c; ++r) energy[r] = law.calcEnergyDensity(pd[r]);
+      accumulateForces<false>(law, frame, m, cu, cv, cy, ca, ch, chu, chv, sums);
     }
-    for (std::size_t r = 0; r < c; ++r) {
-      const double gx = pgx[r], gz = pgz[r];
-      // v_rel = a_S + dw_S x p_S
-      const double vx = a_S.x() + (dw_S.y() * pv[r] - dw_S.z() * py[r]);
-      const double vy = a_S.y() + (dw_S.z() * pu[r] - dw_S.x() * pv[r]);
-      const double vz = a_S.z() + (dw_S.x() * py[r] - dw_S.y() * pu[r]);
-      const double gv = gx * vx + vy + gz * vz;  // g . v_rel = -d_dot
-      const double g2 = gx * gx + 1.0 + gz * gz;
-      const double fScale = pressure[r] * pa[r] * std::max(0.0, 1.0 - damping * gv);
-      const double fn = fScale * std::sqrt(g2);
-      // Sliding velocity tangent to the surface and the regularised Coulomb coefficient.
-      const double w = gv / g2;
-      const double tx = vx - w * gx, ty = vy - w, tz = vz - w * gz;
-      const double mu = friction * fn / std::sqrt(tx * tx + ty * ty + tz * tz + vreg2);
-      fnormal[r] = fn;
-      fx[r] = fScale * gx - mu * tx;
-      fy[r] = fScale - mu * ty;
-      fz[r] = fScale * gz - mu * tz;
-    }
-    for (std::size_t r = 0; r < c; ++r) {
-      const Vec3 f(fx[r], fy[r], fz[r]);
-      const Vec3 p_S(pu[r], py[r], pv[r]);
-      force_S += f;
-      moment_S += p_S.cross(f);
-      copSum += fnormal[r] * Vec3(pu[r], ph[r], pv[r]);
-      normalForce += fnormal[r];
-      contactArea += pa[r];
-      maxPenetration = std::max(maxPenetration, pd[r]);
-      elasticEnergy += pa[r] * energy[r];
-    }
-    pointsInContact += static_cast<int>(c);
   }
-  sum.normal_force = normalForce;
-  sum.area = contactArea;
-  sum.max_penetration = maxPenetration;
-  sum.elastic_energy = elasticEnergy;
-  sum.points_in_contact = pointsInContact;
+
+  ContactSummary& sum = result.summary;
+  const Vec3 force_S(sums.fx.sum(), sums.fy.sum(), sums.fz.sum());
+  const Vec3 moment_S(sums.mx.sum(), sums.my.sum(), sums.mz.sum());  // about S's origin, in S
+  const Vec3 copSum(sums.cx.sum(), sums.cy.sum(), sums.cz.sum());
+  sum.normal_force = sums.normal.sum();
+  sum.area = sums.area.sum();
+  sum.max_penetration = sums.maxDepth.maxCoeff();
+  sum.elastic_energy = sums.energy.sum();
+  sum.points_in_contact = static_cast<int>(sums.count.sum());
 
   // Resultants in W: +F on the cloud's body, -F on the surface's body, torques about origins.
   const Vec3 force_W = X_WS.R * force_S;

@@ -260,7 +260,7 @@ ImplantGeometry generateImplant(const DesignParams& d) {
     g.surfaces.push_back(makePostFace(d.anterior_cam, false, "insert.anterior_post", g.fits));
     g.clouds.push_back(makeCamCloud(d.anterior_cam, spacing, "femur.anterior_cam"));
   }
-  g.surfaces.push_back(makeTrochlea(d.trochlea, d.insert.fit_degree, g.fits));
+  g.surfaces.push_back(makeTrochlea(d.trochlea, d.trochlea.fit_degree, g.fits));
   g.clouds.push_back(makePatellaDome(d.patella, spacing));
   for (const auto& c : g.clouds) c.validate();
   return g;

@@ -1,8 +1,10 @@
 #include "engine/geometry/bivariate_polynomial.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "engine/common/input_error.hpp"
 
@@ -10,28 +12,94 @@ namespace tkasim {
 namespace {
 constexpr int kMaxDegree = 12;
 
-// Horner for value and gradient at B points at once; lane k is exactly the scalar arithmetic.
 template <int B>
-void evaluateLanes(int degree, const double* c, const double (&s)[B], const double (&t)[B],
-                   double (&value)[B], double (&ds)[B], double (&dt)[B]) {
-  for (int k = 0; k < B; ++k) value[k] = ds[k] = dt[k] = 0.0;
-  for (int i = degree; i >= 0; --i) {
-    const int offset = i * (degree + 1) - i * (i - 1) / 2;  // index of c_i0
-    double inner[B] = {}, innerDt[B] = {};
-    for (int j = degree - i; j >= 0; --j) {
-      const double cij = c[offset + j];
-      for (int k = 0; k < B; ++k) {
-        innerDt[k] = innerDt[k] * t[k] + inner[k];
-        inner[k] = inner[k] * t[k] + cij;
-      }
+using Lanes = Eigen::Array<double, B, 1>;
+
+// Horner in t inside Horner in s for value and gradient, at B points at once:
+//   h = sum_i s^i (sum_j c_ij t^j),  inner and innerDt the row polynomial and its t-derivative.
+// The degree N is a template parameter so that the loops unroll fully; lane k is the same
+// arithmetic for every B, so a batch gives bit for bit the scalar result.
+template <int N, int B, bool kGradient>
+void evaluateLanes(const double* c, const Lanes<B>& s, const Lanes<B>& t, Lanes<B>& value_out,
+                   Lanes<B>& ds_out, Lanes<B>& dt_out) {
+  // Local accumulators (no aliasing with c), written out once at the end.
+  Lanes<B> value = Lanes<B>::Zero(), ds = Lanes<B>::Zero(), dt = Lanes<B>::Zero();
+  for (int i = N; i >= 0; --i) {
+    const int offset = i * (N + 1) - i * (i - 1) / 2;  // index of c_i0
+    Lanes<B> inner = Lanes<B>::Zero(), innerDt = Lanes<B>::Zero();
+    for (int j = N - i; j >= 0; --j) {
+      if constexpr (kGradient) innerDt = innerDt * t + inner;
+      inner = inner * t + c[offset + j];
     }
-    for (int k = 0; k < B; ++k) {
-      ds[k] = ds[k] * s[k] + value[k];
-      value[k] = value[k] * s[k] + inner[k];
-      dt[k] = dt[k] * s[k] + innerDt[k];
-    }
+    if constexpr (kGradient) ds = ds * s + value;
+    value = value * s + inner;
+    if constexpr (kGradient) dt = dt * s + innerDt;
+  }
+  value_out = value;
+  ds_out = ds;
+  dt_out = dt;
+}
+
+template <int N>
+double evaluateScalar(const double* c, double s, double t, double* ds, double* dt) {
+  const Lanes<1> sl = Lanes<1>::Constant(s), tl = Lanes<1>::Constant(t);
+  Lanes<1> value, gs, gt;
+  if (ds == nullptr) {
+    evaluateLanes<N, 1, false>(c, sl, tl, value, gs, gt);
+  } else {
+    evaluateLanes<N, 1, true>(c, sl, tl, value, gs, gt);
+    *ds = gs(0);
+    *dt = gt(0);
+  }
+  return value(0);
+}
+
+// Batch of n points in groups of kLanes; a short last group repeats its final point.
+constexpr int kLanes = 4;
+template <int N>
+void evaluateBatch(const double* c, const Vec2& centre, const Vec2& inverse_scale, std::size_t n,
+                   const double* u, const double* v, double* h, double* h_u, double* h_v) {
+  using Block = Lanes<kLanes>;
+  const double u0 = centre.x(), v0 = centre.y(), iu = inverse_scale.x(), iv = inverse_scale.y();
+  Block value, ds, dt;
+  std::size_t k0 = 0;
+  for (; k0 + kLanes <= n; k0 += kLanes) {
+    const Block s = (Eigen::Map<const Block>(u + k0) - u0) * iu;
+    const Block t = (Eigen::Map<const Block>(v + k0) - v0) * iv;
+    evaluateLanes<N, kLanes, true>(c, s, t, value, ds, dt);
+    Eigen::Map<Block>(h + k0) = value;
+    Eigen::Map<Block>(h_u + k0) = ds * iu;
+    Eigen::Map<Block>(h_v + k0) = dt * iv;
+  }
+  if (k0 == n) return;
+  Block s, t;
+  for (int k = 0; k < kLanes; ++k) {
+    const std::size_t m = std::min(k0 + k, n - 1);
+    s(k) = (u[m] - u0) * iu;
+    t(k) = (v[m] - v0) * iv;
+  }
+  evaluateLanes<N, kLanes, true>(c, s, t, value, ds, dt);
+  for (int k = 0; k0 + k < n; ++k) {
+    h[k0 + k] = value(k);
+    h_u[k0 + k] = ds(k) * iu;
+    h_v[k0 + k] = dt(k) * iv;
   }
 }
+
+// One instantiation per allowed degree, chosen once per call.
+using ScalarKernel = double (*)(const double*, double, double, double*, double*);
+using BatchKernel = void (*)(const double*, const Vec2&, const Vec2&, std::size_t, const double*,
+                             const double*, double*, double*, double*);
+template <std::size_t... N>
+constexpr std::array<ScalarKernel, sizeof...(N)> makeScalarKernels(std::index_sequence<N...>) {
+  return {&evaluateScalar<static_cast<int>(N)>...};
+}
+template <std::size_t... N>
+constexpr std::array<BatchKernel, sizeof...(N)> makeBatchKernels(std::index_sequence<N...>) {
+  return {&evaluateBatch<static_cast<int>(N)>...};
+}
+constexpr auto kScalarKernels = makeScalarKernels(std::make_index_sequence<kMaxDegree + 1>{});
+constexpr auto kBatchKernels = makeBatchKernels(std::make_index_sequence<kMaxDegree + 1>{});
 }  // namespace
 
 BivariatePolynomial::BivariatePolynomial(int degree, std::vector<double> coefficients, Vec2 centre,
@@ -50,30 +118,22 @@ BivariatePolynomial::BivariatePolynomial(int degree, std::vector<double> coeffic
   throwUnless(centre.allFinite(), "polynomial centre must be finite");
   for (double c : coefficients_)
     throwUnless(std::isfinite(c), "polynomial coefficient is not finite");
+  inverseScale_ = Vec2(1.0 / scale.x(), 1.0 / scale.y());
 }
 
 double BivariatePolynomial::calcValue(double u, double v) const {
-  const double s = (u - centre_.x()) / scale_.x();
-  const double t = (v - centre_.y()) / scale_.y();
-  // Horner in t inside Horner in s: h = sum_i s^i (sum_j c_ij t^j).
-  double value = 0.0;
-  for (int i = degree_; i >= 0; --i) {
-    const int offset = i * (degree_ + 1) - i * (i - 1) / 2;  // index of c_i0
-    const int jmax = degree_ - i;
-    double inner = 0.0;
-    for (int j = jmax; j >= 0; --j) inner = inner * t + coefficients_[offset + j];
-    value = value * s + inner;
-  }
-  return value;
+  const double s = (u - centre_.x()) * inverseScale_.x();
+  const double t = (v - centre_.y()) * inverseScale_.y();
+  return kScalarKernels[degree_](coefficients_.data(), s, t, nullptr, nullptr);
 }
 
 double BivariatePolynomial::calcValueAndGradient(double u, double v, Vec2& gradient) const {
-  const double s[1] = {(u - centre_.x()) / scale_.x()};
-  const double t[1] = {(v - centre_.y()) / scale_.y()};
-  double value[1], ds[1], dt[1];
-  evaluateLanes<1>(degree_, coefficients_.data(), s, t, value, ds, dt);
-  gradient = Vec2(ds[0] / scale_.x(), dt[0] / scale_.y());
-  return value[0];
+  const double s = (u - centre_.x()) * inverseScale_.x();
+  const double t = (v - centre_.y()) * inverseScale_.y();
+  double ds = 0.0, dt = 0.0;
+  const double value = kScalarKernels[degree_](coefficients_.data(), s, t, &ds, &dt);
+  gradient = Vec2(ds * inverseScale_.x(), dt * inverseScale_.y());
+  return value;
 }
 
 void BivariatePolynomial::calcValuesAndGradients(std::span<const double> u,
@@ -82,22 +142,8 @@ void BivariatePolynomial::calcValuesAndGradients(std::span<const double> u,
                                                  std::span<double> h_v) const {
   const std::size_t n = u.size();
   TKASIM_DEMAND(v.size() == n && h.size() == n && h_u.size() == n && h_v.size() == n);
-  constexpr int kLanes = 4;
-  for (std::size_t k0 = 0; k0 < n; k0 += kLanes) {
-    // A short last group repeats its final point in the unused lanes.
-    double s[kLanes], t[kLanes], value[kLanes], ds[kLanes], dt[kLanes];
-    for (int k = 0; k < kLanes; ++k) {
-      const std::size_t m = std::min(k0 + k, n - 1);
-      s[k] = (u[m] - centre_.x()) / scale_.x();
-      t[k] = (v[m] - centre_.y()) / scale_.y();
-    }
-    evaluateLanes<kLanes>(degree_, coefficients_.data(), s, t, value, ds, dt);
-    for (int k = 0; k < kLanes && k0 + k < n; ++k) {
-      h[k0 + k] = value[k];
-      h_u[k0 + k] = ds[k] / scale_.x();
-      h_v[k0 + k] = dt[k] / scale_.y();
-    }
-  }
+  kBatchKernels[degree_](coefficients_.data(), centre_, inverseScale_, n, u.data(), v.data(),
+                         h.data(), h_u.data(), h_v.data());
 }
 
 }  // namespace tkasim

@@ -1,9 +1,11 @@
 // Bivariate polynomial of total degree n in normalised coordinates:
 //   h(u, v) = sum_{i+j<=n} c_ij s^i t^j,   s = (u - u0) / su,   t = (v - v0) / sv,
+// (computed as (u - u0) * (1/su), the reciprocal rounded once),
 // with the centre (u0, v0) and scales (su, sv) chosen by the fit for conditioning.
 // u, v and h are lengths [m]; the gradient is dimensionless (dh/du, dh/dv).
 // Coefficients are stored in the order (i, j) = (0,0), (0,1), ..., (0,n), (1,0), ..., (n,0).
-// Evaluation is Horner's scheme in t inside Horner's scheme in s; the gradient is
+// Evaluation is Horner's scheme in t inside Horner's scheme in s (compiled once per degree so
+// that it unrolls); the gradient is
 //   dh/du = (dh/ds) / su,   dh/dv = (dh/dt) / sv.
 // Valid for degree 0..12; the constructor rejects anything else (InputError).
 #pragma once
@@ -34,8 +36,8 @@ class BivariatePolynomial {
   // Value and gradient (dh/du, dh/dv) in one pass.
   double calcValueAndGradient(double u, double v, Vec2& gradient) const;
   // The same for a batch of points: h[k], h_u[k], h_v[k] at (u[k], v[k]) for k < u.size(); all
-  // spans have the same size. Bit-for-bit the arithmetic of calcValueAndGradient, done four
-  // points at a time so that the compiler can vectorise it (the contact hot path).
+  // spans have the same size. Bit for bit the results of calcValue and calcValueAndGradient,
+  // four points at a time in SIMD lanes (the contact hot path).
   void calcValuesAndGradients(std::span<const double> u, std::span<const double> v,
                               std::span<double> h, std::span<double> h_u,
                               std::span<double> h_v) const;
@@ -45,6 +47,7 @@ class BivariatePolynomial {
   std::vector<double> coefficients_{0.0};
   Vec2 centre_ = Vec2::Zero();
   Vec2 scale_ = Vec2::Ones();
+  Vec2 inverseScale_ = Vec2::Ones();  // (1/su, 1/sv) [1/m]: s = (u - u0) * (1/su)
 };
 
 }  // namespace tkasim

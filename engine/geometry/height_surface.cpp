@@ -33,33 +33,41 @@ double calcSampledHeightBound(const BivariatePolynomial& h, const ConvexHull& hu
   return bound + maxSlope * 0.5 * cell.norm() + 1e-6;
 }
 
+constexpr int kMaxTerms = 91;  // coefficients of a degree-12 polynomial
+
+// Binomial coefficients C(m, k) for m, k <= 12.
+struct Binomials {
+  double c[13][13] = {};
+  constexpr Binomials() {
+    for (int m = 0; m <= 12; ++m) {
+      c[m][0] = 1.0;
+      for (int k = 1; k <= m; ++k) c[m][k] = c[m - 1][k - 1] + (k < m ? c[m - 1][k] : 0.0);
+    }
+  }
+};
+constexpr Binomials kBinomials;
+
 // Taylor coefficients a_kl of h about the normalised point (s0, t0), in the same (k, l) order
 // as the polynomial's: h(s0 + ds, t0 + dt) = sum a_kl ds^k dt^l exactly, with
 //   a_kl = sum_{i >= k, j >= l} c_ij C(i, k) C(j, l) s0^(i-k) t0^(j-l).
-std::vector<double> calcTaylorCoefficients(const BivariatePolynomial& h, double s0, double t0) {
+void calcTaylorCoefficients(const BivariatePolynomial& h, double s0, double t0, double* a) {
   const int n = h.degree();
   const std::vector<double>& c = h.coefficients();
   auto index = [n](int i, int j) { return i * (n + 1) - i * (i - 1) / 2 + j; };
-  auto binomial = [](int m, int k) {
-    double b = 1.0;
-    for (int q = 1; q <= k; ++q) b = b * (m - k + q) / q;
-    return b;
-  };
-  std::vector<double> s0pow(n + 1, 1.0), t0pow(n + 1, 1.0);
+  double s0pow[13], t0pow[13];
+  s0pow[0] = t0pow[0] = 1.0;
   for (int q = 1; q <= n; ++q) s0pow[q] = s0pow[q - 1] * s0, t0pow[q] = t0pow[q - 1] * t0;
-  std::vector<double> a(c.size(), 0.0);
   for (int k = 0; k <= n; ++k) {
     for (int l = 0; k + l <= n; ++l) {
       double sum = 0.0;
       for (int i = k; i <= n; ++i) {
-        for (int j = l; i + j <= n; ++j) {
-          sum += c[index(i, j)] * binomial(i, k) * binomial(j, l) * s0pow[i - k] * t0pow[j - l];
-        }
+        const double si = kBinomials.c[i][k] * s0pow[i - k];
+        for (int j = l; i + j <= n; ++j)
+          sum += c[index(i, j)] * si * kBinomials.c[j][l] * t0pow[j - l];
       }
       a[index(k, l)] = sum;
     }
   }
-  return a;
 }
 }  // namespace
 
@@ -100,6 +108,10 @@ void HeightSurface::buildBoundGrid() {
 
   const Vec2 centre = height_.centre(), scale = height_.scale();
   const double ds = 0.5 * cellSize.x() / scale.x(), dt = 0.5 * cellSize.y() / scale.y();
+  double dsPow[13], dtPow[13];  // half cell sizes in normalised units, to the powers 0..n
+  dsPow[0] = dtPow[0] = 1.0;
+  for (int q = 1; q <= n; ++q) dsPow[q] = dsPow[q - 1] * ds, dtPow[q] = dtPow[q - 1] * dt;
+  double a[kMaxTerms];
   heightBound_ = -INFINITY;
   for (int i = 0; i < cells; ++i) {
     for (int j = 0; j < cells; ++j) {
@@ -122,12 +134,12 @@ void HeightSurface::buildBoundGrid() {
 
       const Vec2 mid = 0.5 * (lo + hi);
       const double s0 = (mid.x() - centre.x()) / scale.x(), t0 = (mid.y() - centre.y()) / scale.y();
-      const std::vector<double> a = calcTaylorCoefficients(height_, s0, t0);
+      calcTaylorCoefficients(height_, s0, t0, a);
       double remainder = 0.0;  // bound of the terms of order >= 2 over the cell
       int q = 0;
       for (int k = 0; k <= n; ++k) {
         for (int l = 0; k + l <= n; ++l, ++q) {
-          if (k + l >= 2) remainder += std::abs(a[q]) * std::pow(ds, k) * std::pow(dt, l);
+          if (k + l >= 2) remainder += std::abs(a[q]) * dsPow[k] * dtPow[l];
         }
       }
       const double a00 = a[0];

@@ -83,6 +83,7 @@ struct TrochleaParams {
   double superior_ml_shift_mm = 0;       // ML shift of the superior end of the groove (+ lateral)
   double inferior_rotation_deg = 0;      // internal rotation of the inferior part
   double extent_deg = 75;        // half-angle of the groove arc around the trochlear axis
+  int fit_degree = 12;           // the arc is steep at its ends: degree 12 fits it to ~6 um RMS
 };
 
 struct PatellaParams {

@@ -149,6 +149,7 @@ std::vector<Field> listFields(ModelParams& m) {
   f.num("design.trochlea.superior_ml_shift_mm", tr.superior_ml_shift_mm, "mm", -15, 15, "ML shift of the superior end of the groove (+ lateral)");
   f.num("design.trochlea.inferior_rotation_deg", tr.inferior_rotation_deg, "deg", -20, 20, "internal rotation of the inferior part of the groove");
   f.num("design.trochlea.extent_deg", tr.extent_deg, "deg", 20, 80, "half-angle of the groove arc around the trochlear axis");
+  f.integer("design.trochlea.fit_degree", tr.fit_degree, 2, 12, "degree of the trochlear surface polynomial");
   PatellaParams& pa = d.patella;
   f.num("design.patella.dome_radius_mm", pa.dome_radius_mm, "mm", 5, 60, "patellar dome radius");
   f.num("design.patella.diameter_mm", pa.diameter_mm, "mm", 10, 60, "patellar button diameter");

@@ -11,6 +11,9 @@
 // Penetrating the cost per penetrating point. Targets: < 5 ns and < 25 ns.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "engine/common/units.hpp"
 #include "engine/contact/contact_pair.hpp"
 #include "tests/support/analytic_clouds.hpp"
@@ -64,10 +67,35 @@ void BM_ContactPenetratingPowerLaw2(benchmark::State& state) {
   runPair(state, BenchPair(5.0, ContactLawKind::PowerLaw, 2.0));
 }
 
-BENCHMARK(BM_ContactFar);
-BENCHMARK(BM_ContactResting);
-BENCHMARK(BM_ContactPenetrating);
-BENCHMARK(BM_ContactPenetratingPowerLaw2);
+// The kernel of the penetrating case: heights and gradients of the plateau polynomial (degree 6,
+// 28 coefficients) for a batch of 64 points, as evaluateContactPair calls it.
+void BM_PlateauHeightAndGradientBatch(benchmark::State& state) {
+  const BenchPair pair(0.0, ContactLawKind::ElasticFoundation);
+  std::vector<double> u(64), v(64), h(64), hu(64), hv(64);
+  for (int k = 0; k < 64; ++k) {
+    u[k] = mmToM(-20.0 + 0.6 * k);
+    v[k] = mmToM(-12.0 + 0.37 * k);
+  }
+  for (auto _ : state) {
+    pair.surface.height().calcValuesAndGradients(u, v, h, hu, hv);
+    benchmark::DoNotOptimize(h.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_point"] = benchmark::Counter(
+      64, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// With --benchmark_repetitions=N, also report the fastest repetition: on a shared machine it is
+// the least disturbed one.
+double fastest(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
+
+BENCHMARK(BM_ContactFar)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_ContactResting)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_ContactPenetrating)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_ContactPenetratingPowerLaw2)->ComputeStatistics("min", fastest);
+BENCHMARK(BM_PlateauHeightAndGradientBatch)->ComputeStatistics("min", fastest);
 
 }  // namespace
 

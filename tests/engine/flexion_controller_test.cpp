@@ -29,6 +29,10 @@ class HingeKnee : public OdeSystem {
   double force = 0;
 };
 
+double weightMomentRate(const HingeKnee& knee, double angle) {
+  return knee.weightMoment * 0.5 * std::cos(0.5 * angle) * knee.desiredSpeed;
+}
+
 TEST(FlexionController, TracksTheDesiredFlexionSpeed) {
   HingeKnee knee;
   Eigen::VectorXd y(4);
@@ -39,7 +43,11 @@ TEST(FlexionController, TracksTheDesiredFlexionSpeed) {
   auto integrator = makeIntegrator(IntegratorKind::DormandPrince45, knee, opts);
   integrator->reset(0, y);
   ASSERT_TRUE(integrator->advanceTo(2.0, y).ok);
-  EXPECT_NEAR(y(1), knee.desiredSpeed, 0.01 * knee.desiredSpeed);
+  // The load moment grows as the knee flexes (a ramp disturbance), so the PI loop on speed lags
+  // by a constant error e = (dM/dt) / (lever * ki), with dM/dt = W l cos(theta/2) / 2 * omega.
+  const double lag = weightMomentRate(knee, y(0)) / (knee.lever * knee.gains.ki);
+  EXPECT_NEAR(y(1) - knee.desiredSpeed, lag, 0.1 * lag);
+  EXPECT_LT(lag, 0.02 * knee.desiredSpeed);
   EXPECT_GT(knee.force, 0.0);
 }
 

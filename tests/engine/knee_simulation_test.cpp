@@ -140,7 +140,9 @@ TEST_F(DefaultDeepKneeBend, CondylesRollBackAfterCamEngagementAndStayOnThePlatea
   // smooth lowest points during the activity: no sample-to-sample jump larger than 0.5 mm
   const auto& time = series(*result_, "time");
   for (std::size_t k = 1; k < medial.size(); ++k)
-    if (time[k - 1] >= 0) EXPECT_LT(std::abs(medial[k] - medial[k - 1]), 0.5) << time[k];
+    if (time[k - 1] >= 0) {
+      EXPECT_LT(std::abs(medial[k] - medial[k - 1]), 0.5) << time[k];
+    }
 }
 
 }  // namespace

@@ -92,12 +92,11 @@ std::size_t countComplete(const ResultsContents& contents) {
   return count;
 }
 
-// Short activities, so that each case takes about a second.
+// A short deep knee bend, so that each case takes about a second.
 constexpr const char* kTinyStudy = R"(
 name = "tiny"
 [activity]
-duration_s = 0.4
-settle_s = 0.1
+duration_s = 3
 [[axis]]
 key = "design.insert.tilt_deg"
 values = [0, 1, 2, 3, 4, 5, 6, 7]
@@ -116,7 +115,7 @@ TEST(TkasimCliTest, RunRejectsABadModelWithoutWritingAFile) {
 
 TEST(TkasimCliTest, RunWritesAStudyOfOneCase) {
   const auto dir = testing::makeScratchDir("cli_run");
-  std::ofstream(dir / "short.toml") << "[activity]\nduration_s = 0.2\nsettle_s = 0.05\n";
+  std::ofstream(dir / "short.toml") << "[activity]\nduration_s = 3.0\n";
   const Outcome outcome = runTkasim({"run", "short.toml"}, dir);
   ASSERT_TRUE(std::filesystem::exists(dir / "results" / "short.h5")) << outcome.err;
   for (const auto& entry : std::filesystem::directory_iterator(dir / "results")) {
@@ -126,7 +125,7 @@ TEST(TkasimCliTest, RunWritesAStudyOfOneCase) {
   EXPECT_EQ(contents.info.kind, "run");
   EXPECT_EQ(contents.info.name, "short");
   EXPECT_FALSE(contents.info.finished_utc.empty());
-  EXPECT_EQ(contents.provenance.input_toml, "[activity]\nduration_s = 0.2\nsettle_s = 0.05\n");
+  EXPECT_EQ(contents.provenance.input_toml, "[activity]\nduration_s = 3.0\n");
   ASSERT_EQ(contents.rows.size(), 1u);
   EXPECT_EQ(contents.rows[0].id, "c0000");
   ASSERT_TRUE(contents.cases.at("c0000").complete);
@@ -135,7 +134,7 @@ TEST(TkasimCliTest, RunWritesAStudyOfOneCase) {
       << toString(status) << ": " << contents.rows[0].message;
   const ModelConfig config =
       parseModelText(contents.cases.at("c0000").record.model_toml, "model_toml");
-  EXPECT_EQ(config.activity.duration_s, 0.2);
+  EXPECT_EQ(config.activity.duration_s, 3.0);
 }
 
 TEST(TkasimCliTest, DefaultsPrintsAModelFileThatReadsBackAsTheDefaults) {
