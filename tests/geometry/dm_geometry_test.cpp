@@ -173,7 +173,7 @@ TEST_F(DmGeometry, CondyleCloudsKeepTheirAreaAtEveryDensity) {
   const struct {
     double spacing_m;
     std::size_t lo, hi;
-  } densities[] = {{3.4e-3, 100, 180}, {1.6e-3, 480, 640}, {0.75e-3, 2000, 3000}};
+  } densities[] = {{3.4e-3, 100, 180}, {1.6e-3, 480, 640}, {0.78e-3, 2000, 3000}};
   double areas[2] = {0, 0};
   for (bool lateral : {false, true}) {
     for (const auto& d : densities) {

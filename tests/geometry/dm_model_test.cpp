@@ -90,8 +90,9 @@ TEST(DmModel, StartingPoseSeatsTheCondylesAndThePatella) {
   EXPECT_LT(std::abs(pose.medial_gap_m), 0.01e-3);
   EXPECT_LT(std::abs(pose.lateral_gap_m), 0.01e-3);
   EXPECT_LT(std::abs(pose.patella_gap_m), 0.01e-3);
-  // The femur sits on the insert: its frame F near T's origin (the femoral frame F is midway
-  // between the distal low points, T midway between the dwell points).
+  // The femur sits on the insert: its frame F near T's origin (F's origin is the point of the
+  // femoral component that dm.osim's model pose puts over T's origin, at the height of the
+  // distal low points; T is midway between the dwell points).
   const BodyMotion tibia = activity.calcTibiaMotion(activity.startTime());
   const Pose X_TF = tibia.X_WB.inverse() * system.calcFemurMotion(pose.y.data()).X_WB;
   EXPECT_LT(X_TF.p.norm(), 3e-3);
