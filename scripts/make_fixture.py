@@ -3,8 +3,8 @@
 
 TEST HELPER ONLY: the numbers are made up (shaped after the in-vivo envelope of MODEL.md
 section 9), not simulated. Used for developing and testing the analysis scripts until the C++
-writer exists. The layout follows results/README.md exactly (and scripts/OPTIMIZATION_LAYOUT.md
-for --kind optimization).
+writer exists. The layout follows results/README.md exactly (its "Optimisations" section for --kind
+optimization).
 
     make_fixture.py OUT.h5                      # study: 3 PS cases sweeping design.post.ap_mm
     make_fixture.py OUT.h5 --kind run           # one CR case (no cam/post: cam channels all 0)
@@ -351,7 +351,7 @@ def make_study(path, activity, rng, with_rejected, with_unfinished=False):
 
 
 def make_optimization(path, activity, rng, with_rejected, with_unfinished=False):
-    """Layout: scripts/OPTIMIZATION_LAYOUT.md."""
+    """Layout: results/README.md, "Optimisations"."""
     variables = [("design.post.ap_mm", "mm", -3.0, 3.0, 0.0),
                  ("design.insert.slope_deg", "deg", 0.0, 8.0, 4.0)]
     terms = [("medial_ap_rms", 1.0, "medial_ap", "medial_ap", "RMS of medial AP - target, mm"),

@@ -4,7 +4,7 @@ design variables over the evaluations, and each target profile against the one a
 
     plot_optimization.py OPT.h5 [-o OUT.png] [--force-unit BW|N]
 
-Reads the layout proposed in scripts/OPTIMIZATION_LAYOUT.md (/evaluations, /optimization, the
+Reads the layout of results/README.md, "Optimisations" (/evaluations, /optimization, the
 best design's run under /runs/<best_id>). Failed evaluations are marked × at the top of the
 objective panel; infeasible ones are hollow. Default output: <file stem>_optimization.png next
 to the input file.
@@ -40,7 +40,7 @@ class Optimization:
         if "evaluations" not in h5:
             raise TkasimError(f"{rf.path} is a tkasim results file of kind '{rf.kind}' without "
                               "/evaluations: not an optimisation (see "
-                              "scripts/OPTIMIZATION_LAYOUT.md)")
+                              "results/README.md, Optimisations)")
         self.ev = table_columns(h5["evaluations"])
         self.n = len(self.ev["objective"]) if "objective" in self.ev else 0
         if self.n == 0:

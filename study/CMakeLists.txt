@@ -16,10 +16,19 @@ add_library(tkasim_study
   runner/case_runner.cpp
   runner/study_runner.cpp
   runner/simulate_case.cpp
+  optimize/hdf5_table.cpp
+  optimize/optimization_spec.cpp
+  optimize/run_measures.cpp
+  optimize/objective.cpp
+  optimize/evaluation_store.cpp
+  optimize/design_evaluator.cpp
+  optimize/nlopt_driver.cpp
+  optimize/multistart.cpp
+  optimize/optimization_run.cpp
 )
 target_include_directories(tkasim_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tkasim_study PUBLIC tkasim_engine hdf5::hdf5 TBB::tbb tomlplusplus::tomlplusplus
-                      Threads::Threads)
+                      Threads::Threads NLopt::nlopt)
 
 # Subcommands: each study/cli/<name>_command.cpp defines add<Name>Command(CLI::App&).
 add_executable(tkasim
@@ -28,6 +37,7 @@ add_executable(tkasim
   cli/run_command.cpp
   cli/study_command.cpp
   cli/defaults_command.cpp
+  cli/optimize_command.cpp
 )
 target_link_libraries(tkasim PRIVATE tkasim_study CLI11::CLI11)
 add_subdirectory(geometry)

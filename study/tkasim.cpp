@@ -5,6 +5,7 @@
 
 #include "study/cli/defaults_command.hpp"
 #include "study/cli/geometry_command.hpp"
+#include "study/cli/optimize_command.hpp"
 #include "study/cli/run_command.hpp"
 #include "study/cli/study_command.hpp"
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   tkasim::study::cli::addStudyCommand(app);
   tkasim::study::cli::addDefaultsCommand(app);
   tkasim::study::cli::addGeometryCommand(app);
+  tkasim::study::cli::addOptimizeCommand(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

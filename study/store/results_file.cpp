@@ -419,7 +419,7 @@ void ResultsFile::writeCaseTable(const std::vector<ParamColumn>& columns,
   flush();
 }
 
-void ResultsFile::writeCaseRow(const CaseRow& row) {
+void ResultsFile::writeCaseRow(const CaseRow& row, std::optional<std::size_t> row_position) {
   TKASIM_DEMAND(row.index >= 0);
   h5::Handle table = openCaseTable(file_.get());
   hsize_t size = 0;
@@ -427,7 +427,7 @@ void ResultsFile::writeCaseRow(const CaseRow& row) {
     h5::Handle space = h5::takeSpace(H5Dget_space(table.get()), "/cases space");
     h5::check(H5Sget_simple_extent_dims(space.get(), &size, nullptr), "/cases size");
   }
-  const hsize_t position = static_cast<hsize_t>(row.index);
+  const hsize_t position = static_cast<hsize_t>(row_position.value_or(row.index));
   if (position >= size) {
     const hsize_t new_size = position + 1;
     h5::check(H5Dset_extent(table.get(), &new_size), "extend /cases");
@@ -447,7 +447,7 @@ void ResultsFile::writeCaseRow(const CaseRow& row) {
   flush();
 }
 
-void ResultsFile::writeCase(const CaseRecord& record) {
+void ResultsFile::writeCase(const CaseRecord& record, std::optional<std::size_t> position) {
   const CaseRow& row = record.row;
   checkName(row.id, "case id");
   const RunResult& run = record.run;
@@ -486,7 +486,7 @@ void ResultsFile::writeCase(const CaseRecord& record) {
   h5::writeAttribute(g, "complete", std::int64_t{1});  // last: the group is whole
   group.reset();
   flush();
-  writeCaseRow(row);
+  writeCaseRow(row, position);
 }
 
 void ResultsFile::removeCase(const std::string& id) {

@@ -63,15 +63,19 @@ class ResultsFile {
   ~ResultsFile() = default;
 
   const std::filesystem::path& path() const { return path_; }
+  // The open HDF5 file, for writers of further groups in it (an optimisation's /evaluations).
+  hid_t handle() const { return file_.get(); }
 
   void writeInfo(const FileInfo& info);
   void writeProvenance(const Provenance& provenance);
   // Replaces /cases with these columns and rows (row i at position i), and flushes.
   void writeCaseTable(const std::vector<ParamColumn>& columns, const std::vector<CaseRow>& rows);
-  // Rewrites one row of /cases (extending the table when row.index is past its end), flushes.
-  void writeCaseRow(const CaseRow& row);
+  // Rewrites one row of /cases (extending the table when the position is past its end), flushes.
+  // The row goes to position row.index unless `position` is given (an optimisation keeps a few
+  // evaluations, whose index is the evaluation's, at positions 0, 1, ...).
+  void writeCaseRow(const CaseRow& row, std::optional<std::size_t> position = std::nullopt);
   // Writes /runs/<id> (replacing an old group of that id), flushes, then writes its row.
-  void writeCase(const CaseRecord& record);
+  void writeCase(const CaseRecord& record, std::optional<std::size_t> position = std::nullopt);
   // Removes /runs/<id> if present (a stale or half-written case).
   void removeCase(const std::string& id);
   void flush();

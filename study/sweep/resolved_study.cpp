@@ -131,11 +131,16 @@ void checkStudySettings(const StudySpec& spec) {
   }
 }
 
+toml::table makeBaseModelTable(const StudySpec& spec) {
+  toml::table base = loadBaseTable(spec);
+  applySettings(base, spec.model, spec.source);
+  return base;
+}
+
 ResolvedStudy resolveStudy(StudySpec spec) {
   checkStudySettings(spec);
   ResolvedStudy study;
-  toml::table base = loadBaseTable(spec);
-  applySettings(base, spec.model, spec.source);
+  const toml::table base = makeBaseModelTable(spec);
   const std::string base_name = baseModelName(spec);
   const ModelConfig base_config = parseModelTable(base, base_name);
   study.base_model_toml = formatModelToml(base_config, false);

@@ -37,6 +37,10 @@ struct ResolvedStudy {
 // checkModelValue); throws InputError naming the study file, line and key.
 void checkStudySettings(const StudySpec& spec);
 
+// The base model file's table (empty for the built-in default) with the study's [model]
+// settings applied by key path: what every case's overrides go on top of. Throws InputError.
+toml::table makeBaseModelTable(const StudySpec& spec);
+
 // Checks the study, loads the base model, expands and resolves every case. Throws InputError
 // for an error of the study file or of the base model (with its [model] settings); a case whose
 // own overrides make the model invalid is returned with its rejection instead, so that it is

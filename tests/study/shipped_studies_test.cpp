@@ -15,9 +15,14 @@ TEST(ShippedStudiesTest, EveryStudyResolvesWithItsCaseCount) {
       {"posterior_tilt", 2},   {"trochlear_groove", 4},    {"demo", 5},
   };
   const std::filesystem::path folder = std::filesystem::path(TKASIM_SOURCE_DIR) / "studies";
+  // Optimisation files live in studies/ too; tests/optimize/ checks them.
+  const std::set<std::string> optimizations = {"screw_home"};
   std::size_t listed = 0;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    listed += entry.path().extension() == ".toml" ? 1 : 0;
+    listed += entry.path().extension() == ".toml" &&
+                      optimizations.count(entry.path().stem().string()) == 0
+                  ? 1
+                  : 0;
   }
   EXPECT_EQ(listed, studies.size()) << "a study in studies/ is missing from this test";
   for (const auto& [name, count] : studies) {
