@@ -41,3 +41,4 @@ add_executable(tkasim
 )
 target_link_libraries(tkasim PRIVATE tkasim_study CLI11::CLI11)
 add_subdirectory(geometry)
+add_subdirectory(export)

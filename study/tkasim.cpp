@@ -4,6 +4,8 @@
 #include <CLI/CLI.hpp>
 
 #include "study/cli/defaults_command.hpp"
+#include "study/cli/design_picture_command.hpp"
+#include "study/cli/export_vtk_command.hpp"
 #include "study/cli/geometry_command.hpp"
 #include "study/cli/optimize_command.hpp"
 #include "study/cli/run_command.hpp"
@@ -18,6 +20,8 @@ int main(int argc, char** argv) {
   tkasim::study::cli::addStudyCommand(app);
   tkasim::study::cli::addDefaultsCommand(app);
   tkasim::study::cli::addGeometryCommand(app);
+  tkasim::study::cli::addDesignPictureCommand(app.get_subcommand("geometry"));
+  tkasim::study::cli::addExportVtkCommand(app);
   tkasim::study::cli::addOptimizeCommand(app);
   CLI11_PARSE(app, argc, argv);
   return 0;

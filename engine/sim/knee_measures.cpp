@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <utility>
 
 #include "engine/common/units.hpp"
 
@@ -169,6 +170,25 @@ void KneeMeasures::record(const KneeSnapshot& s) {
       fMed < unloaded && fLat > loaded ? 1 : 0);
   put("liftoff_lateral", "1", "1 when the lateral condyle carries no load while the medial does",
       fLat < unloaded && fMed > loaded ? 1 : 0);
+  // Body poses X_WB in the ground frame (for pictures and the ParaView export, study/export/):
+  // pose.<body>.x/y/z [mm] the body origin, pose.<body>.qw/qx/qy/qz [1] the unit quaternion of
+  // R_WB (qw >= 0), so that p_W = R_WB p_B + p_WB for a point p_B fixed on the body.
+  const std::pair<const char*, const BodyMotion*> bodies[] = {
+      {"femur", &s.femur}, {"patella", &s.patella}, {"tibia", &s.tibia}, {"insert", &s.insert}};
+  for (const auto& [body, motion] : bodies) {
+    const std::string p = std::string("pose.") + body + ".";
+    const Vec3& o = motion->X_WB.p;
+    Eigen::Quaterniond q(motion->X_WB.R);
+    q.normalize();
+    if (q.w() < 0) q.coeffs() = -q.coeffs();
+    put(p + "x", "mm", std::string(body) + " origin, ground x", o.x() * kToMm);
+    put(p + "y", "mm", std::string(body) + " origin, ground y", o.y() * kToMm);
+    put(p + "z", "mm", std::string(body) + " origin, ground z", o.z() * kToMm);
+    put(p + "qw", "1", std::string(body) + " orientation R_WB, quaternion w (>= 0)", q.w());
+    put(p + "qx", "1", std::string(body) + " orientation R_WB, quaternion x", q.x());
+    put(p + "qy", "1", std::string(body) + " orientation R_WB, quaternion y", q.y());
+    put(p + "qz", "1", std::string(body) + " orientation R_WB, quaternion z", q.z());
+  }
 }
 
 }  // namespace tkasim

@@ -3,4 +3,9 @@ add_test(NAME python_scripts_fixtures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/t
 add_test(NAME python_scripts_real_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/real_results_test.sh $<TARGET_FILE:tkasim>
                  ${CMAKE_CURRENT_BINARY_DIR}/real_run)
-set_tests_properties(python_scripts_fixtures python_scripts_real_run PROPERTIES TIMEOUT 600)
+# scripts/plot_design.py on the default design and studies/models/dm_cr.toml.
+add_test(NAME python_design_picture
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design_picture_test.sh $<TARGET_FILE:tkasim>
+                 ${CMAKE_CURRENT_BINARY_DIR}/design_picture)
+set_tests_properties(python_scripts_fixtures python_scripts_real_run python_design_picture
+                     PROPERTIES TIMEOUT 600)
