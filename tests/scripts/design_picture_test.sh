@@ -3,7 +3,8 @@
 # binary; argument 2: a scratch folder): a non-empty PNG with the three views for the built-in
 # default design and for studies/models/dm_cr.toml (imported CAD geometry), and clear failures
 # (message, exit 2, no traceback) for a file that is not a design, a missing file and a model
-# tkasim rejects. Prints 'N passed, N failed'; exits 1 if anything failed.
+# tkasim rejects; then scripts/plot_vtk_frame.py on `tkasim export-vtk` of a short real run.
+# Prints 'N passed, N failed'; exits 1 if anything failed.
 set -u
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
@@ -69,6 +70,26 @@ expect_failure "plot_design rejects a JSON that is not a design" "is not a tkasi
 expect_failure "plot_design rejects a missing file" "no such file" "$work/missing.toml"
 expect_failure "plot_design reports a model tkasim rejects" "no_such_key" "$work/bad_model.toml"
 [ -e "$work/bad.png" ] && fail "no PNG after a failure" || pass "no PNG after a failure"
+
+# scripts/plot_vtk_frame.py on a ParaView export of a short real run
+if "$tkasim" run "$here/short_bend.toml" -o "$work/short_bend.h5" >"$work/run.out" 2>&1 &&
+    "$tkasim" export-vtk "$work/short_bend.h5" -o "$work/vtk" --frames 4 >"$work/export.out" 2>&1; then
+  if "$PY" "$repo/scripts/plot_vtk_frame.py" "$work/vtk/c0000.pvd" -o "$work/frames.png" --dpi 60 \
+      >"$work/frames.out" 2>"$work/frames.err" && [ "$(head -c 4 "$work/frames.png" | tail -c 3)" = "PNG" ]; then
+    pass "plot_vtk_frame draws frames of the export"
+  else
+    fail "plot_vtk_frame" "$(tail -n 3 "$work/frames.err")"
+  fi
+  "$PY" "$repo/scripts/plot_vtk_frame.py" "$work/other.json" -o "$work/bad_frames.png" >/dev/null 2>"$work/neg.err"
+  rc=$?
+  if [ $rc -eq 2 ] && grep -q "is not a ParaView collection" "$work/neg.err" && ! grep -q Traceback "$work/neg.err"; then
+    pass "plot_vtk_frame rejects a file that is not a .pvd"
+  else
+    fail "plot_vtk_frame rejects a file that is not a .pvd" "exit $rc: $(cat "$work/neg.err")"
+  fi
+else
+  fail "tkasim run + export-vtk of the short bend" "$(tail -n 3 "$work/run.out" "$work/export.out")"
+fi
 
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
