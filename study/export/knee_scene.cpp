@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "engine/common/input_error.hpp"
-#include "engine/common/units.hpp"
 
 namespace tkasim::study {
 namespace {

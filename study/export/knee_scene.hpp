@@ -52,7 +52,6 @@ struct SceneLoads {
   std::vector<Vec3> pair_cop_S_mm;    // per pair, in the pair's surface frame [mm] (NaN: none)
   std::vector<double> bundle_force_N; // per bundle, in ligament order
   double vm_N = 0, vl_N = 0, rf_vi_N = 0, hamstrings_N = 0;
-  double flexion_rad = 0;
 };
 
 std::vector<PolyPiece> buildScenePieces(const KneeModel& model, const SceneGeometry& geometry,

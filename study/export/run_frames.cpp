@@ -95,7 +95,6 @@ SceneLoads RunFrames::calcLoads(std::size_t sample) const {
   loads.vl_N = getValue("vl_force", sample);
   loads.rf_vi_N = getValue("rf_vi_force", sample);
   loads.hamstrings_N = getValue("hamstrings_force", sample);
-  loads.flexion_rad = getValue("flexion", sample) * units::kDeg;
   return loads;
 }
 
