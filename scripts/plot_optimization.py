@@ -85,7 +85,8 @@ class Optimization:
                      "value": np.asarray(g["value"][()], float),
                      "channel": a.get("channel", name),
                      "unit": a.get("unit", "") or to_str(g["value"].attrs.get("unit", "")),
-                     "description": a.get("description", "")}
+                     "description": a.get("description", ""),
+                     "relative_to": float(a.get("relative_to_flexion_deg", np.nan))}
                 for band in ("lower", "upper"):
                     if band in g:
                         t[band] = np.asarray(g[band][()], float)
@@ -239,6 +240,11 @@ def plot_target(ax, opt, rf, t, force_unit):
             tp.note(ax, f"{cid}: no channel {t['channel']}", loc="br")
             continue
         vals = y.values
+        if np.isfinite(t.get("relative_to", np.nan)):  # a profile relative to one flexion angle
+            ok = np.isfinite(fl) & np.isfinite(vals)
+            if ok.any():
+                nearest = np.argmin(np.abs(np.where(ok, fl, np.inf) - t["relative_to"]))
+                vals = vals - vals[nearest]
         if wants_bw and y.unit == "N":
             vals = vals / case.body_weight_N if case.body_weight_N else vals
         elif not unit:

@@ -42,15 +42,7 @@ class OptimizationParser {
   }
   void requireKeys(const toml::table& table, const std::set<std::string>& allowed,
                    const std::string& where) const {
-    for (const auto& [key, node] : table) {
-      if (allowed.count(std::string(key.str())) != 0) continue;
-      std::string known;
-      for (const std::string& name : allowed) known += (known.empty() ? "" : ", ") + name;
-      const std::string full =
-          where.empty() ? std::string(key.str()) : where + "." + std::string(key.str());
-      fail("unknown key (expected one of: " + known + ")",
-           static_cast<int>(key.source().begin.line), full);
-    }
+    requireKnownKeys(table, allowed, where, source_);
   }
   const toml::table& requireTable(const toml::node& node, const std::string& key) const {
     if (!node.is_table()) fail("expected a table", lineOf(node), key);
@@ -141,8 +133,6 @@ class OptimizationParser {
     return name;
   }
 
-  void readSettings(const toml::table& table, const std::string& prefix, const std::string& where,
-                    Settings& settings) const;
   void readOptimizer(const toml::table& table, OptimizerSettings& optimizer) const;
   DesignVariable readVariable(const toml::table& table, const std::string& where,
                               const std::vector<Field>& fields) const;
@@ -172,23 +162,6 @@ constexpr std::pair<const char*, ProfileMetric> kMetrics[] = {
     {"rms", ProfileMetric::Rms}, {"mean_square", ProfileMetric::MeanSquare}};
 constexpr std::pair<const char*, bool> kSenses[] = {{"<=", true}, {">=", false}};
 constexpr std::pair<const char*, bool> kModes[] = {{"penalty", true}, {"constraint", false}};
-
-void OptimizationParser::readSettings(const toml::table& table, const std::string& prefix,
-                                      const std::string& where, Settings& settings) const {
-  for (const auto& [key, node] : table) {
-    const std::string path =
-        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
-    if (node.is_table()) {
-      readSettings(*node.as_table(), path, where, settings);
-      continue;
-    }
-    const auto [it, inserted] = settings.emplace(path, Setting{path, copyNode(node), lineOf(node)});
-    if (!inserted) {
-      fail("set twice in " + where + " (also on line " + std::to_string(it->second.line) + ")",
-           lineOf(node), path);
-    }
-  }
-}
 
 void OptimizationParser::readOptimizer(const toml::table& table,
                                        OptimizerSettings& optimizer) const {
@@ -429,42 +402,12 @@ OptimizationSpec OptimizationParser::parse(std::string_view text) {
   StudySpec& model = spec.model;
   model.source = source_;
   model.text = std::string(text);
-  toml::table root;
-  try {
-    root = toml::parse(text, source_);
-  } catch (const toml::parse_error& error) {
-    throw InputError("TOML syntax error: " + std::string(error.description()), source_,
-                     static_cast<int>(error.source().begin.line));
-  }
+  const toml::table root = parseInputToml(text, source_);
   requireKeys(root,
               {"name", "description", "base_model", "model", "activity", "optimizer", "variable",
                "target", "term", "constraint"},
               "");
-  model.name = std::filesystem::path(source_).stem().string();
-  if (root.contains("name")) {
-    model.name = readString(root, "name", "", "");
-    if (!isName(model.name) || model.name.front() == '.') {
-      fail("a name is letters, digits, '_', '-' and '.' (it names the results file)",
-           lineOf(*root.get("name")), "name");
-    }
-  }
-  model.description = readString(root, "description", "", "");
-  if (root.contains("base_model")) {
-    const std::string path = readString(root, "base_model", "", "");
-    if (path.empty()) {
-      fail("empty path (leave base_model out for the built-in default)",
-           lineOf(*root.get("base_model")), "base_model");
-    }
-    model.base_model = base_dir_ / path;
-    model.base_model_line = lineOf(*root.get("base_model"));
-  }
-  if (const toml::node* node = root.get("model")) {
-    readSettings(requireTable(*node, "model"), "", "[model]", model.model);
-  }
-  if (const toml::node* node = root.get("activity")) {
-    readSettings(requireTable(*node, "activity"), "activity", "[model] and [activity]",
-                 model.model);
-  }
+  readModelPart(root, base_dir_, model);
   checkStudySettings(model);
   // The base model with [model]: the design variables' ranges and default initial values.
   ModelConfig base = parseModelTable(makeBaseModelTable(model), model.base_model.empty()

@@ -80,16 +80,7 @@ bool isFileName(std::string_view name) {
 
 void StudyParser::requireKeys(const toml::table& table, const std::set<std::string>& allowed,
                               const std::string& where) const {
-  for (const auto& [key, node] : table) {
-    if (allowed.count(std::string(key.str())) == 0) {
-      std::string known;
-      for (const std::string& name : allowed) known += (known.empty() ? "" : ", ") + name;
-      const std::string full =
-          where.empty() ? std::string(key.str()) : where + "." + std::string(key.str());
-      fail("unknown key (expected one of: " + known + ")",
-           static_cast<int>(key.source().begin.line), full);
-    }
-  }
+  requireKnownKeys(table, allowed, where, source_);
 }
 
 const toml::table& StudyParser::requireTable(const toml::node& node, const std::string& key) const {
@@ -114,20 +105,7 @@ double StudyParser::readNumber(const toml::table& table, const char* name,
 
 void StudyParser::readSettings(const toml::table& table, const std::string& prefix,
                                const std::string& where, Settings& settings) const {
-  for (const auto& [key, node] : table) {
-    const std::string path =
-        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
-    if (node.is_table()) {
-      readSettings(*node.as_table(), path, where, settings);
-      continue;
-    }
-    const int line = lineOf(node);
-    const auto [it, inserted] = settings.emplace(path, Setting{path, copyNode(node), line});
-    if (!inserted) {  // report the later of the two lines
-      const int first = std::min(line, it->second.line), second = std::max(line, it->second.line);
-      fail("set twice in " + where + " (also on line " + std::to_string(first) + ")", second, path);
-    }
-  }
+  readSettingsTable(table, prefix, where, source_, settings);
 }
 
 Settings StudyParser::readSetTable(const toml::table& parent, const std::string& where,
@@ -358,46 +336,15 @@ StudySpec StudyParser::parse(std::string_view text) {
   StudySpec spec;
   spec.source = source_;
   spec.text = std::string(text);
-  toml::table root;
-  try {
-    root = toml::parse(text, source_);
-  } catch (const toml::parse_error& error) {
-    throw InputError("TOML syntax error: " + std::string(error.description()), source_,
-                     static_cast<int>(error.source().begin.line));
-  }
+  const toml::table root = parseInputToml(text, source_);
   requireKeys(root,
               {"name", "description", "base_model", "label", "model", "activity", "axis",
                "baseline", "case", "override"},
               "");
-  spec.name = std::filesystem::path(source_).stem().string();
-  if (const toml::node* name = root.get("name")) {
-    spec.name = readString(*name, "name");
-    if (!isFileName(spec.name)) {
-      fail("a study name is letters, digits, '_', '-' and '.' (it names the results file)",
-           lineOf(*name), "name");
-    }
-  }
-  if (const toml::node* description = root.get("description")) {
-    spec.description = readString(*description, "description");
-  }
-  if (const toml::node* base_model = root.get("base_model")) {
-    const std::string path = readString(*base_model, "base_model");
-    if (path.empty())
-      fail("empty path (leave base_model out for the built-in default)", lineOf(*base_model),
-           "base_model");
-    spec.base_model = base_dir_ / path;
-    spec.base_model_line = lineOf(*base_model);
-  }
+  readModelPart(root, base_dir_, spec);
   if (const toml::node* label = root.get("label")) {
     spec.label_format = readString(*label, "label");
     spec.label_line = lineOf(*label);
-  }
-  if (const toml::node* model = root.get("model")) {
-    readSettings(requireTable(*model, "model"), "", "[model]", spec.model);
-  }
-  if (const toml::node* activity = root.get("activity")) {
-    readSettings(requireTable(*activity, "activity"), "activity", "[model] and [activity]",
-                 spec.model);
   }
   if (const toml::node* axes = root.get("axis")) {
     if (!axes->is_array_of_tables()) fail("write axes as [[axis]] tables", lineOf(*axes), "axis");
@@ -462,6 +409,89 @@ StudySpec StudyParser::parse(std::string_view text) {
 }
 
 }  // namespace
+
+void requireKnownKeys(const toml::table& table, const std::set<std::string>& allowed,
+                      const std::string& where, const std::string& source) {
+  for (const auto& [key, node] : table) {
+    if (allowed.count(std::string(key.str())) == 0) {
+      std::string known;
+      for (const std::string& name : allowed) known += (known.empty() ? "" : ", ") + name;
+      const std::string full =
+          where.empty() ? std::string(key.str()) : where + "." + std::string(key.str());
+      throw InputError("unknown key (expected one of: " + known + ")", source,
+                       static_cast<int>(key.source().begin.line), full);
+    }
+  }
+}
+
+void readSettingsTable(const toml::table& table, const std::string& prefix,
+                       const std::string& where, const std::string& source, Settings& settings) {
+  for (const auto& [key, node] : table) {
+    const std::string path =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    if (node.is_table()) {
+      readSettingsTable(*node.as_table(), path, where, source, settings);
+      continue;
+    }
+    const int line = lineOf(node);
+    const auto [it, inserted] = settings.emplace(path, Setting{path, copyNode(node), line});
+    if (!inserted) {  // report the later of the two lines
+      const int first = std::min(line, it->second.line), second = std::max(line, it->second.line);
+      throw InputError("set twice in " + where + " (also on line " + std::to_string(first) + ")",
+                       source, second, path);
+    }
+  }
+}
+
+toml::table parseInputToml(std::string_view text, const std::string& source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& error) {
+    throw InputError("TOML syntax error: " + std::string(error.description()), source,
+                     static_cast<int>(error.source().begin.line));
+  }
+}
+
+void readModelPart(const toml::table& root, const std::filesystem::path& base_dir,
+                   StudySpec& spec) {
+  const auto fail = [&](const std::string& message, const toml::node& node,
+                        const std::string& key) {
+    throw InputError(message, spec.source, lineOf(node), key);
+  };
+  const auto read_string = [&](const toml::node& node, const std::string& key) {
+    if (!node.is_string()) fail("expected a string", node, key);
+    return node.as_string()->get();
+  };
+  spec.name = std::filesystem::path(spec.source).stem().string();
+  if (const toml::node* name = root.get("name")) {
+    spec.name = read_string(*name, "name");
+    if (!isFileName(spec.name)) {
+      fail("a study name is letters, digits, '_', '-' and '.' (it names the results file)",
+           *name, "name");
+    }
+  }
+  if (const toml::node* description = root.get("description")) {
+    spec.description = read_string(*description, "description");
+  }
+  if (const toml::node* base_model = root.get("base_model")) {
+    const std::string path = read_string(*base_model, "base_model");
+    if (path.empty()) {
+      fail("empty path (leave base_model out for the built-in default)", *base_model,
+           "base_model");
+    }
+    spec.base_model = base_dir / path;
+    spec.base_model_line = lineOf(*base_model);
+  }
+  if (const toml::node* model = root.get("model")) {
+    if (!model->is_table()) fail("expected a table", *model, "model");
+    readSettingsTable(*model->as_table(), "", "[model]", spec.source, spec.model);
+  }
+  if (const toml::node* activity = root.get("activity")) {
+    if (!activity->is_table()) fail("expected a table", *activity, "activity");
+    readSettingsTable(*activity->as_table(), "activity", "[model] and [activity]", spec.source,
+                      spec.model);
+  }
+}
 
 StudySpec parseStudyText(std::string_view text, const std::string& source,
                          const std::filesystem::path& base_dir) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -81,6 +82,22 @@ StudySpec readStudyFile(const std::filesystem::path& path);
 // Reads study text; source names it in messages, base_dir resolves `base_model`.
 StudySpec parseStudyText(std::string_view text, const std::string& source,
                          const std::filesystem::path& base_dir);
+
+// What every input file of the study driver (study and optimisation files) starts with, read
+// from its parsed root: `name` (default: the file's stem), `description`, `base_model` (resolved
+// against base_dir), and the [model] and [activity] settings. spec.source names the file in
+// errors (InputError with file, line and key).
+void readModelPart(const toml::table& root, const std::filesystem::path& base_dir,
+                   StudySpec& spec);
+// Parses TOML text; a syntax error is an InputError naming the source and the line.
+toml::table parseInputToml(std::string_view text, const std::string& source);
+// Throws InputError (source, line, where.key) for the first key of `table` not in `allowed`.
+void requireKnownKeys(const toml::table& table, const std::set<std::string>& allowed,
+                      const std::string& where, const std::string& source);
+// Reads a settings table (nested tables, dotted keys or quoted key paths) into settings by key
+// path, under `prefix`; a key set twice is an InputError naming `where`.
+void readSettingsTable(const toml::table& table, const std::string& prefix,
+                       const std::string& where, const std::string& source, Settings& settings);
 
 // Every setting the study makes anywhere (model, axes, baseline, cases, overrides) with its
 // position: what is checked against the model.

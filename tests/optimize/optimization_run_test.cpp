@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include "engine/common/input_error.hpp"
-
 #include "optimize_test_util.hpp"
 #include "study/optimize/evaluation_store.hpp"
 #include "study/optimize/optimization_run.hpp"
@@ -59,6 +58,10 @@ struct AlgorithmCase {
   int max_evaluations;
   double tolerance_mm;
 };
+
+void PrintTo(const AlgorithmCase& c, std::ostream* out) {
+  *out << c.algorithm;
+}
 
 class AlgorithmTest : public ::testing::TestWithParam<AlgorithmCase> {};
 

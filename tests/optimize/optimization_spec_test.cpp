@@ -114,10 +114,12 @@ TEST(OptimizationSpecTest, ErrorsNameTheFileTheLineAndTheKey) {
   expectError("name = [1\n", 1, "", "TOML syntax error");
 }
 
-TEST(ShippedOptimizationsTest, ScrewHomeReadsWithItsSevenVariables) {
+class ShippedOptimizationsTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ShippedOptimizationsTest, ReadsWithItsSevenVariables) {
   const OptimizationSpec spec = readOptimizationFile(
-      std::filesystem::path(TKASIM_SOURCE_DIR) / "studies" / "screw_home.toml");
-  EXPECT_EQ(spec.model.name, "screw_home");
+      std::filesystem::path(TKASIM_SOURCE_DIR) / "studies" / (std::string(GetParam()) + ".toml"));
+  EXPECT_EQ(spec.model.name, GetParam());
   ASSERT_EQ(spec.variables.size(), 7u);
   EXPECT_EQ(spec.variables[0].key, "design.anterior_cam.post_ap_mm");
   EXPECT_EQ(spec.variables[0].initial, 12.0);  // the base model's value
@@ -126,6 +128,9 @@ TEST(ShippedOptimizationsTest, ScrewHomeReadsWithItsSevenVariables) {
   EXPECT_EQ(spec.constraints[0].quantity.channel, "force_cam_anterior");
   EXPECT_LE(spec.optimizer.max_evaluations, 100);  // a few minutes at most
 }
+
+INSTANTIATE_TEST_SUITE_P(Studies, ShippedOptimizationsTest,
+                         ::testing::Values("screw_home", "screw_home_flexion"));
 
 }  // namespace
 }  // namespace tkasim::study

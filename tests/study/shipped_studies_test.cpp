@@ -16,7 +16,7 @@ TEST(ShippedStudiesTest, EveryStudyResolvesWithItsCaseCount) {
   };
   const std::filesystem::path folder = std::filesystem::path(TKASIM_SOURCE_DIR) / "studies";
   // Optimisation files live in studies/ too; tests/optimize/ checks them.
-  const std::set<std::string> optimizations = {"screw_home"};
+  const std::set<std::string> optimizations = {"screw_home", "screw_home_flexion"};
   std::size_t listed = 0;
   for (const auto& entry : std::filesystem::directory_iterator(folder)) {
     listed += entry.path().extension() == ".toml" &&
