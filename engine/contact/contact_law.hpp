@@ -7,6 +7,10 @@
 //   U = A * integral_0^d p(s) ds   (EF: A k d^2 / 2; power law: A K d0 (d/d0)^(m+1) / (m+1)).
 // Friction (regularised Coulomb): F_t = -mu |F_n| v_t / sqrt(|v_t|^2 + v_reg^2), v_t the sliding
 // velocity tangent to the surface [m/s].
+// Hull-edge taper: a point at distance delta inside the surface's hull counts with the area
+//   A_eff = A s(delta / w_t),   s(x) = 3x^2 - 2x^3 on [0, 1], 1 beyond,
+// so that force is continuous as a penetrating point crosses the hull edge (w_t = 0: a step).
+// Within the taper band the force is not a gradient (the weight depends on position).
 #pragma once
 
 #include <cmath>
@@ -25,6 +29,7 @@ struct ContactLaw {
   double damping = 20.0;           // Hunt-Crossley c [s/m]
   double friction = 0.04;          // mu [-], CoCr on UHMWPE 0.04-0.1
   double slip_velocity = 1e-3;     // v_reg [m/s], regularisation of friction near zero sliding
+  double edge_taper = 0.5e-3;      // w_t [m]: width of the area taper inside the hull edge
 
   static constexpr double kPowerLawReferenceDepth = 1e-3;  // d0 of the power law [m]
 

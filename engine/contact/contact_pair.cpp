@@ -31,6 +31,13 @@ struct Sums {  // two-lane partial sums of pass 3
   Pair maxDepth = Pair::Zero(), count = Pair::Zero();
 };
 
+// Area weight s(delta / w_t) of a point at distance delta inside the hull (see contact_law.hpp).
+double calcEdgeTaper(double delta, double taper) {
+  if (taper <= 0.0 || !(delta < taper)) return 1.0;
+  const double x = std::max(delta, 0.0) / taper;
+  return x * x * (3.0 - 2.0 * x);
+}
+
 // Pass 3 on candidates [0, m) of a block (m even: the caller pads with a non-touching copy).
 template <bool kLinearEF>
 void accumulateForces(const ContactLaw& law, const Frame& fr, std::size_t m, const double* cu,
@@ -95,6 +102,7 @@ ContactPairResult evaluateContactPair(const PointCloud& cloud, const HeightSurfa
   const Vec3& t = X_SC.p;
   const double bound = surface.heightBound();
   const ConvexHull& hull = surface.hull();
+  const double taper = law.edge_taper;
 
   // Relative velocity of cloud material points w.r.t. surface material points, in S:
   // v_rel(P) = a_S + dw_S x p_S (see the derivation in body_motion.hpp's point velocity).
@@ -125,16 +133,18 @@ ContactPairResult evaluateContactPair(const PointCloud& cloud, const HeightSurfa
       if (y > bound) continue;  // above the highest point of the surface
       const double u = R(0, 0) * pC.x() + R(0, 1) * pC.y() + R(0, 2) * pC.z() + t.x();
       const double v = R(2, 0) * pC.x() + R(2, 1) * pC.y() + R(2, 2) * pC.z() + t.z();
-      if (const HeightSurface::BoundCell* cell = surface.findBoundCell(u, v)) {
-        if (y > cell->a + cell->b_u * u + cell->b_v * v) continue;  // above h in this cell
-        if (!cell->inside_hull && !hull.contains(Vec2(u, v))) continue;
-      } else if (!hull.contains(Vec2(u, v))) {
-        continue;
+      double weight = 1.0;  // hull-edge taper of the point's area
+      const HeightSurface::BoundCell* cell = surface.findBoundCell(u, v);
+      if (cell && y > cell->a + cell->b_u * u + cell->b_v * v) continue;  // above h in this cell
+      if (!cell || cell->edge_clearance < taper) {
+        const Vec2 p(u, v);
+        if ((!cell || !cell->inside_hull) && !hull.contains(p)) continue;
+        weight = calcEdgeTaper(hull.calcInsideDistance(p), taper);
       }
       cu[m] = u;
       cv[m] = v;
       cy[m] = y;
-      ca[m] = cloud.area[k];
+      ca[m] = cloud.area[k] * weight;
       ++m;
     }
     if (m == 0) continue;

@@ -96,6 +96,14 @@ bool ConvexHull::contains(const Vec2& p, double tol) const {
   return true;
 }
 
+double ConvexHull::calcInsideDistance(const Vec2& p) const {
+  if (vertices_.size() < 3) return contains(p) ? INFINITY : -INFINITY;
+  double distance = INFINITY;
+  for (std::size_t i = 0; i < vertices_.size(); ++i)
+    distance = std::min(distance, edgeNormals_[i].dot(p) - edgeOffsets_[i]);
+  return distance;
+}
+
 double ConvexHull::calcArea() const {
   double twice = 0.0;
   const std::size_t n = vertices_.size();

@@ -23,6 +23,10 @@ class ConvexHull {
   const std::vector<Vec2>& vertices() const { return vertices_; }
   // Tolerance [m] for points on edges and vertices; default 1e-9 m.
   bool contains(const Vec2& p, double tol = 1e-9) const;
+  // Distance from p to the boundary when p is inside, min over edges of (n . p - c) [m]; negative
+  // outside (then a lower bound of minus the distance). Degenerate hulls: +inf on the point or
+  // segment (within 1e-9 m), -inf elsewhere.
+  double calcInsideDistance(const Vec2& p) const;
   double calcArea() const;
   // Smallest box around the hull.
   Vec2 calcMin() const;

@@ -131,6 +131,9 @@ void HeightSurface::buildBoundGrid() {
       }
       cell.inside_hull = true;
       for (const Vec2& p : corners) cell.inside_hull &= hull_.contains(p, -kHullMargin);
+      cell.edge_clearance = INFINITY;
+      for (const Vec2& p : corners) cell.edge_clearance = std::min(cell.edge_clearance, hull_.calcInsideDistance(p));
+      if (!cell.inside_hull) cell.edge_clearance = std::min(cell.edge_clearance, 0.0);
 
       const Vec2 mid = 0.5 * (lo + hi);
       const double s0 = (mid.x() - centre.x()) / scale.x(), t0 = (mid.y() - centre.y()) / scale.y();

@@ -34,6 +34,9 @@ class HeightSurface {
     double b_u = 0.0;          // [-]
     double b_v = 0.0;          // [-]
     bool inside_hull = false;  // every point of the cell is inside the hull
+    // Smallest inside distance to the hull boundary over the cell (at a corner, the distance
+    // being concave) [m]; <= 0 unless inside_hull.
+    double edge_clearance = 0.0;
   };
 
   HeightSurface() = default;

@@ -80,6 +80,7 @@ KneeModel KneeModel::build(const ModelParams& p) {
     law.damping = cp.damping_s_per_m;
     law.friction = cp.friction;
     law.slip_velocity = cp.slip_velocity_mm_s * kMm;
+    law.edge_taper = cp.edge_taper_mm * kMm;
     law.validate();
     pair.active_from_rad = cp.active_from_flexion_deg * kDeg;
     pair.active_to_rad = cp.active_to_flexion_deg * kDeg;

@@ -175,6 +175,7 @@ struct ContactPairParams {
   double damping_s_per_m = 20;
   double friction = 0.04;
   double slip_velocity_mm_s = 5;
+  double edge_taper_mm = 0.5;  // area taper inside the hull edge
   double active_from_flexion_deg = -90;  // pair counts only between these flexion angles
   double active_to_flexion_deg = 180;
 };

@@ -90,6 +90,7 @@ void addContactPair(FieldList& f, const std::string& p, ContactPairParams& c) {
   f.num(p + "damping_s_per_m", c.damping_s_per_m, "s/m", 0, 1e4, "Hunt-Crossley damping c: F = p A max(0, 1 + c d')");
   f.num(p + "friction", c.friction, "1", 0, 2, "Coulomb friction coefficient");
   f.num(p + "slip_velocity_mm_s", c.slip_velocity_mm_s, "mm/s", 1e-3, 1e3, "friction regularisation velocity");
+  f.num(p + "edge_taper_mm", c.edge_taper_mm, "mm", 0, 10, "width of the force taper inside the surface's hull edge (0: a step)");
   f.num(p + "active_from_flexion_deg", c.active_from_flexion_deg, "deg", -90, 180, "pair counts only from this flexion on");
   f.num(p + "active_to_flexion_deg", c.active_to_flexion_deg, "deg", -90, 180, "pair counts only up to this flexion");
 }

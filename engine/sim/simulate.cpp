@@ -14,6 +14,33 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The knee's equations with a wall-clock deadline: once it has passed (checked every 64 calls),
+// every evaluation fails, so that an integrator crawling inside one output interval stops too.
+// Before the deadline it forwards unchanged: a run within its limit is not affected.
+class DeadlineSystem : public OdeSystem {
+ public:
+  DeadlineSystem(KneeSystem& system, Clock::time_point start, double limit_s)
+      : system_(system), deadline_(start + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(limit_s))),
+        limited_(limit_s > 0) {}
+  int size() const override { return system_.size(); }
+  bool calcDerivative(double t, const double* y, double* ydot) override {
+    if (limited_ && (expired_ || (++calls_ % 64 == 0 && Clock::now() > deadline_))) {
+      expired_ = true;
+      return false;
+    }
+    return system_.calcDerivative(t, y, ydot);
+  }
+  bool expired() const { return expired_; }
+
+ private:
+  KneeSystem& system_;
+  Clock::time_point deadline_;
+  bool limited_;
+  bool expired_ = false;
+  long calls_ = 0;
+};
+
 // Absolute tolerances per state: positions and velocities as given; angles (quaternion
 // components, rad) and angular velocities take the same numbers per metre; the controller's
 // force integral 1 N per mm of position tolerance.
@@ -80,9 +107,10 @@ RunResult simulate(const ModelConfig& config, const RunOptions& options) {
   opts.max_step = config.integrator.max_step_s;
   opts.initial_step = 1e-5;
   opts.max_order = config.integrator.max_order;
+  DeadlineSystem limited(system, wallStart, options.wall_time_limit_s);
   std::unique_ptr<Integrator> integrator =
       makeIntegrator(config.integrator.method == "dopri45" ? IntegratorKind::DormandPrince45 : IntegratorKind::CvodeBdf,
-                     system, opts);
+                     limited, opts);
   const double t0 = activity.startTime(), t1 = activity.endTime();
   integrator->reset(t0, y);
 
@@ -97,6 +125,12 @@ RunResult simulate(const ModelConfig& config, const RunOptions& options) {
     const double t = std::min(t1, t0 + k * dt);
     if (k > 0) {
       const AdvanceResult r = integrator->advanceTo(t, y);
+      if (!r.ok && limited.expired()) {
+        result.status = RunStatus::WallTimeLimit;
+        result.message = "wall-time limit of " + std::to_string(options.wall_time_limit_s) +
+                         " s reached at t = " + std::to_string(integrator->time()) + " s";
+        break;
+      }
       if (!r.ok) {
         result.status = y.allFinite() ? RunStatus::Diverged : RunStatus::NotANumber;
         result.message = "integration stopped at t = " + std::to_string(integrator->time()) + " s: " + r.message;

@@ -46,6 +46,7 @@ ContactLaw frictionlessUndamped(ContactLawKind kind, double exponent = 1.0) {
   law.power_stiffness = exponent == 1.0 ? 5e7 : 2e8;  // [Pa] at 1 mm
   law.damping = 0.0;
   law.friction = 0.0;
+  law.edge_taper = 0.0;  // the closed forms and the independent evaluation clip at the hull edge
   return law;
 }
 
@@ -645,7 +646,7 @@ TEST(ContactPair, SummaryOfACentredSphereIsSymmetric) {
 TEST(ContactPair, EmptyCloudNoContactAndHullClipping) {
   const double R = 0.02, delta = 3e-4;
   const HeightSurface flat = makeSquareSurface(BivariatePolynomial(), 0.015);
-  const ContactLaw law = frictionlessUndamped(ContactLawKind::ElasticFoundation);
+  const ContactLaw law = frictionlessUndamped(ContactLawKind::ElasticFoundation);  // hard edge
   const PointCloud cloud = makeSphereCapCloud(R, Vec3::Zero(), 0.25, 0.1e-3);
   auto evaluateAt = [&](const PointCloud& c, const Vec3& centre) {
     return evaluateContactPair(c, flat, law, still(Pose::translation(centre)),
@@ -674,6 +675,41 @@ TEST(ContactPair, EmptyCloudNoContactAndHullClipping) {
   const double half = evaluateAt(cloud, Vec3(0.015, R - delta, 0)).summary.force_S.y();
   EXPECT_NEAR(half, 0.5 * full, 0.05 * full);
   EXPECT_GT(half, 0.5 * full);
+}
+
+// One point of area A at depth d crossing the hull edge u = 15 mm of a flat:
+//   F_y = k d A s((15 mm - u) / w_t),  s(x) = 3x^2 - 2x^3 on [0, 1]  (contact_law.hpp),
+// continuous across the edge; with w_t = 0 the force steps from k d A to 0.
+TEST(ContactPair, EdgeTaperMakesTheForceContinuousAcrossTheHullEdge) {
+  const double half = 0.015, d = 2e-4, A = 1e-6;
+  const HeightSurface flat = makeSquareSurface(BivariatePolynomial(), half);
+  ContactLaw law = frictionlessUndamped(ContactLawKind::ElasticFoundation);
+  law.edge_taper = 0.5e-3;
+  const PointCloud one{"one", "c", {Vec3::Zero()}, {A}};
+  auto forceAt = [&](const ContactLaw& l, double u) {
+    return evaluateContactPair(one, flat, l, still(Pose::translation(Vec3(u, -d, 0.002))),
+                               still(Pose::identity()))
+        .summary.force_S.y();
+  };
+  const double full = foundationModulus(law) * d * A;
+  EXPECT_NEAR(forceAt(law, 0.0), full, 1e-12 * full);
+  EXPECT_NEAR(forceAt(law, half - 0.6e-3), full, 1e-12 * full);
+  for (double x : {0.1, 0.25, 0.5, 0.9}) {
+    const double u = half - x * law.edge_taper;
+    EXPECT_NEAR(forceAt(law, u), full * x * x * (3 - 2 * x), 1e-9 * full) << x;
+  }
+  EXPECT_EQ(forceAt(law, half + 1e-6), 0.0);
+  double previous = forceAt(law, half - 1e-3), largestStep = 0.0;
+  for (double u = half - 1e-3; u <= half + 1e-4; u += 1e-6) {
+    const double f = forceAt(law, u);
+    largestStep = std::max(largestStep, std::abs(f - previous));
+    previous = f;
+  }
+  EXPECT_LT(largestStep, 0.005 * full);  // 1 um steps: the slope is at most 1.5 / w_t
+  ContactLaw hard = law;
+  hard.edge_taper = 0.0;
+  EXPECT_NEAR(forceAt(hard, half - 1e-6), full, 1e-12 * full);
+  EXPECT_EQ(forceAt(hard, half + 1e-6), 0.0);
 }
 
 TEST(ContactPair, MismatchedAreasAreAnInternalError) {

@@ -73,6 +73,20 @@ TEST(KneeSimulation, BadModelIsRejectedWithAReason) {
   EXPECT_NE(r.message.find("no_such_plateau"), std::string::npos) << r.message;
 }
 
+TEST(KneeSimulation, WallTimeLimitStopsTheRunAndKeepsItsSamples) {
+  // Stiff contact and a very tight tolerance make the run slow, so that a 0.3 s limit falls
+  // inside the integration; the status says so and the samples computed so far are kept.
+  ModelConfig c = defaultModelConfig();
+  c.integrator.rel_tol = 1e-9;
+  c.integrator.abs_tol_mm = 1e-7;
+  const RunResult r = simulate(c, RunOptions{0.3});
+  EXPECT_EQ(r.status, RunStatus::WallTimeLimit) << r.message;
+  EXPECT_NE(r.message.find("wall-time limit"), std::string::npos) << r.message;
+  EXPECT_LT(r.stats.wall_time_s, 2.0);
+  EXPECT_GT(r.sampleCount(), 0u);
+  EXPECT_LT(r.end_time_s, 6.0);
+}
+
 class DefaultDeepKneeBend : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { result_ = new RunResult(simulate(defaultModelConfig())); }
