@@ -1,7 +1,9 @@
 #include "engine/sim/initial_pose.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "engine/common/units.hpp"
 
@@ -42,9 +44,25 @@ InitialPose findInitialPose(KneeSystem& system) {
   const ContactPairModel* lat = findPair(m, "insert.lateral_plateau");
   Vec3 dwell_T = Vec3::Zero();
   if (med && lat) dwell_T = 0.5 * (med->surface->X_BS().p + lat->surface->X_BS().p);
+  // AP: flexed by flexion0 about F's origin, the condyles' lowest points lie posterior of it (by
+  // about R sin(flexion0) for a condyle of radius R); shift the femur so that their mean lies
+  // over the dwell points.
+  double apOffset = 0;
+  if (med && lat) {
+    const Mat3 R_TF = rotZ(flexion0);
+    auto heightInT = [&R_TF](const Vec3& p_F) { return (R_TF * p_F).y(); };
+    for (const ContactPairModel* pair : {med, lat}) {
+      const std::vector<Vec3>& p_F = pair->cloud->p_B;
+      if (p_F.empty()) continue;
+      const auto lowest = std::min_element(p_F.begin(), p_F.end(), [&](const Vec3& a, const Vec3& b) {
+        return heightInT(a) < heightInT(b);
+      });
+      apOffset -= 0.5 * (R_TF * *lowest).x();
+    }
+  }
   double height = 0.002, adduction = 0;
   auto femurPose = [&](double h, double a) {
-    return tibia.X_WB * Pose{rotZ(flexion0) * rotX(a), Vec3(dwell_T.x(), dwell_T.y() + h, dwell_T.z())};
+    return tibia.X_WB * Pose{rotZ(flexion0) * rotX(a), Vec3(dwell_T.x() + apOffset, dwell_T.y() + h, dwell_T.z())};
   };
   auto gaps = [&](double h, double a) {
     const Pose X_WF = femurPose(h, a);
