@@ -23,7 +23,7 @@ constexpr const char* kFormatName = "tkasim-results";
 constexpr std::int64_t kFormatVersion = 1;
 constexpr hsize_t kTableChunkRows = 64;
 constexpr hsize_t kSeriesChunkSamples = 16384;
-constexpr unsigned kGzipLevel = 4;
+constexpr unsigned kGzipLevel = 1;
 
 // Fixed leading fields of /cases; the varied parameters follow.
 constexpr std::array<const char*, 7> kFixedFields = {"index",  "id",      "label",      "hash",
