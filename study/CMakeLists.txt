@@ -7,6 +7,7 @@ add_library(tkasim_study
   store/hdf5_util.cpp
   store/results_file.cpp
   store/results_queue.cpp
+  store/series_encoding.cpp
   sweep/toml_util.cpp
   sweep/label_format.cpp
   sweep/study_spec.cpp
@@ -27,7 +28,7 @@ add_library(tkasim_study
   optimize/optimization_run.cpp
 )
 target_include_directories(tkasim_study PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(tkasim_study PUBLIC tkasim_engine hdf5::hdf5 TBB::tbb tomlplusplus::tomlplusplus
+target_link_libraries(tkasim_study PUBLIC tkasim_engine hdf5::hdf5 ZLIB::ZLIB TBB::tbb tomlplusplus::tomlplusplus
                       Threads::Threads NLopt::nlopt)
 
 # Subcommands: each study/cli/<name>_command.cpp defines add<Name>Command(CLI::App&).

@@ -3,6 +3,8 @@
 // study/CMakeLists.txt and call it below.
 #include <CLI/CLI.hpp>
 
+#include "engine/common/allocator_tuning.hpp"
+
 #include "study/cli/defaults_command.hpp"
 #include "study/cli/design_picture_command.hpp"
 #include "study/cli/export_vtk_command.hpp"
@@ -12,6 +14,7 @@
 #include "study/cli/study_command.hpp"
 
 int main(int argc, char** argv) {
+  tkasim::keepFreedMemoryInProcess();
   CLI::App app{"tkasim: forward-dynamics simulation of total knee arthroplasty designs"};
   app.set_version_flag("--version",
                        std::string("tkasim ") + TKASIM_VERSION + " (" + TKASIM_GIT_COMMIT + ")");

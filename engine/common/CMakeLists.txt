@@ -1,1 +1,1 @@
-target_sources(tkasim_engine PRIVATE input_error.cpp)
+target_sources(tkasim_engine PRIVATE input_error.cpp allocator_tuning.cpp)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/sim/run_result.hpp"
+#include "study/store/series_encoding.hpp"
 
 namespace tkasim::study {
 
@@ -73,6 +74,9 @@ struct CaseRecord {
   std::string model_toml;      // the resolved model, canonical text (what the hash is made of)
   std::string overrides_toml;  // the case's overrides of the base model, as TOML
   RunResult run;               // series and statistics (empty for a case that threw)
+  // run.channels compressed as stored, one per channel; filled on the producing thread by
+  // ResultsQueue::push, so that the writer only stores bytes. Empty: writeCase encodes them.
+  std::vector<EncodedSeries> encoded_series;
 };
 
 }  // namespace tkasim::study

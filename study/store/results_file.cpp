@@ -22,8 +22,6 @@ namespace {
 constexpr const char* kFormatName = "tkasim-results";
 constexpr std::int64_t kFormatVersion = 1;
 constexpr hsize_t kTableChunkRows = 64;
-constexpr hsize_t kSeriesChunkSamples = 16384;
-constexpr unsigned kGzipLevel = 1;
 
 // Fixed leading fields of /cases; the varied parameters follow.
 constexpr std::array<const char*, 7> kFixedFields = {"index",  "id",      "label",      "hash",
@@ -189,23 +187,25 @@ std::vector<CaseRow> readRows(hid_t table, const std::vector<ParamColumn>& colum
   return rows;
 }
 
-void writeSeries(hid_t series_group, const Channel& channel) {
+// Creates the dataset with its filters declared and stores the chunks as they were encoded.
+void writeSeries(hid_t series_group, const Channel& channel, const EncodedSeries& encoded) {
   checkName(channel.name, "channel");
   const hsize_t size = channel.values.size();
-  const hsize_t max_size = H5S_UNLIMITED;
-  h5::Handle space = h5::takeSpace(H5Screate_simple(1, &size, &max_size), "series space");
+  TKASIM_DEMAND(encoded.chunks.size() * encoded.chunk_samples >= size);
+  h5::Handle space = h5::takeSpace(H5Screate_simple(1, &size, nullptr), "series space");
   h5::Handle plist = h5::takePlist(H5Pcreate(H5P_DATASET_CREATE), "series properties");
-  const hsize_t chunk = std::clamp<hsize_t>(size, 1, kSeriesChunkSamples);
+  const hsize_t chunk = encoded.chunk_samples;
   h5::check(H5Pset_chunk(plist.get(), 1, &chunk), "set chunk");
   h5::check(H5Pset_shuffle(plist.get()), "set shuffle");
-  h5::check(H5Pset_deflate(plist.get(), kGzipLevel), "set gzip");
+  h5::check(H5Pset_deflate(plist.get(), kSeriesGzipLevel), "set gzip");
   h5::Handle dataset =
       h5::takeDataset(H5Dcreate2(series_group, channel.name.c_str(), H5T_IEEE_F64LE, space.get(),
                                  H5P_DEFAULT, plist.get(), H5P_DEFAULT),
                       "create series " + channel.name);
-  if (size > 0) {
-    h5::check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                       channel.values.data()),
+  for (std::size_t c = 0; c < encoded.chunks.size(); ++c) {
+    const hsize_t offset = c * chunk;
+    const std::vector<std::uint8_t>& bytes = encoded.chunks[c];
+    h5::check(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, &offset, bytes.size(), bytes.data()),
               "write series " + channel.name);
   }
   h5::writeAttribute(dataset.get(), "unit", channel.unit);
@@ -335,7 +335,9 @@ ResultsFile::ResultsFile(std::filesystem::path path, h5::Handle file)
 ResultsFile ResultsFile::create(const std::filesystem::path& path, const FileInfo& info,
                                 const Provenance& provenance) {
   h5::silenceErrorPrinting();
-  h5::Handle file = h5::takeFile(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
+  h5::Handle creation = h5::takePlist(H5Pcreate(H5P_FILE_CREATE), "file creation properties");
+  h5::check(H5Pset_istore_k(creation.get(), 1), "set chunk index node size");
+  h5::Handle file = h5::takeFile(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), H5P_DEFAULT),
                                  "create " + path.string());
   ResultsFile results(path, std::move(file));
   const hid_t f = results.file_.get();
@@ -481,7 +483,14 @@ void ResultsFile::writeCase(const CaseRecord& record, std::optional<std::size_t>
         "track series order");
     h5::Handle series = h5::takeGroup(
         H5Gcreate2(g, "series", H5P_DEFAULT, plist.get(), H5P_DEFAULT), "create series group");
-    for (const Channel& channel : run.channels) writeSeries(series.get(), channel);
+    const std::vector<EncodedSeries> encoded_here =
+        record.encoded_series.empty() ? encodeChannels(run.channels) : std::vector<EncodedSeries>{};
+    const std::vector<EncodedSeries>& encoded =
+        record.encoded_series.empty() ? encoded_here : record.encoded_series;
+    TKASIM_DEMAND(encoded.size() == run.channels.size());
+    for (std::size_t c = 0; c < run.channels.size(); ++c) {
+      writeSeries(series.get(), run.channels[c], encoded[c]);
+    }
   }
   h5::writeAttribute(g, "complete", std::int64_t{1});  // last: the group is whole
   group.reset();

@@ -20,6 +20,9 @@ ResultsQueue::~ResultsQueue() {
 }
 
 void ResultsQueue::push(CaseRecord record) {
+  // Compress here, on the producer's thread: with N producers the single writer would
+  // otherwise do all the compression (benchmark: 24-case study on 2 threads).
+  if (record.encoded_series.empty()) record.encoded_series = encodeChannels(record.run.channels);
   {
     std::lock_guard lock(mutex_);
     if (error_) return;

@@ -98,5 +98,3 @@ BENCHMARK(BM_ContactPenetratingPowerLaw2)->ComputeStatistics("min", fastest);
 BENCHMARK(BM_PlateauHeightAndGradientBatch)->ComputeStatistics("min", fastest);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -82,5 +82,3 @@ BENCHMARK_CAPTURE(benchmarkSettling, cvode_bdf, IntegratorKind::CvodeBdf)
 
 }  // namespace
 }  // namespace tkasim
-
-BENCHMARK_MAIN();

@@ -57,5 +57,3 @@ BENCHMARK(BM_DeepKneeBendDopri)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace tkasim
-
-BENCHMARK_MAIN();
