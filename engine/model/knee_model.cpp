@@ -147,7 +147,8 @@ KneeModel KneeModel::build(const ModelParams& p) {
   m.vl = {mm(mu.vl.origin_mm), mm(mu.vl.insertion_mm)};
   m.rf_vi = {mm(mu.rf_vi.origin_mm), mm(mu.rf_vi.insertion_mm)};
   m.hamstrings = {mm(mu.hamstrings.origin_mm), mm(mu.hamstrings.insertion_mm)};
-  m.quad_wrap_F = mm(mu.wrap_point_mm);
+  m.quad_wrap_centre_F = mm(mu.wrap_centre_mm);
+  m.quad_wrap_radius = mu.wrap_radius_mm * kMm;
   m.quad_wrap_onset = mu.wrap_onset_deg * kDeg;
   m.quad_wrap_blend = mu.wrap_blend_deg * kDeg;
   const double quadSum = mu.vm.max_force_N + mu.vl.max_force_N + mu.rf_vi.max_force_N;

@@ -73,7 +73,8 @@ struct KneeModel {
   double wrap_radius = 0;
 
   MuscleLine vm, vl, rf_vi, hamstrings;
-  Vec3 quad_wrap_F = Vec3::Zero();
+  Vec3 quad_wrap_centre_F = Vec3::Zero();  // quadriceps wrap cylinder, axis along femoral z
+  double quad_wrap_radius = 0;
   double quad_wrap_onset = 0, quad_wrap_blend = 0;  // [rad]
   double rf_vi_share = 0;        // RF/VI share of the total quadriceps force
   double quad_max_force = 0, hamstrings_force = 0;

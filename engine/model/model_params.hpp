@@ -145,8 +145,11 @@ struct MusclesParams {
   MuscleParams vl{{8, 240, 20}, {3, 18, 8}, 2255};
   MuscleParams rf_vi{{15, 300, 0}, {3, 20, 0}, 1873};
   MuscleParams hamstrings{{-30, 350, 0}, {-25, -40, 0}, 2802};
-  Vec3mm wrap_point_mm{32, 45, 0};  // on the femur: quadriceps path over the distal femur
-  double wrap_onset_deg = 60;
+  // Quadriceps wrap cylinder on the femur, axis along the femoral ML axis: the default
+  // trochlea's arc (centre (0, 30) mm, groove radius 30 mm) plus 4 mm to the tendon's centreline.
+  Vec3mm wrap_centre_mm{0, 30, 0};
+  double wrap_radius_mm = 34;
+  double wrap_onset_deg = 0;  // the path may wrap beyond this flexion (blended over wrap_blend_deg)
   double wrap_blend_deg = 20;
   double hamstrings_force_N = 100;  // constant force
   double quadriceps_max_force_N = 7200;  // eccentric: ~1.3 x the isometric sum 5572 N

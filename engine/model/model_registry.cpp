@@ -173,9 +173,10 @@ std::vector<Field> listFields(ModelParams& m) {
   addMuscle(f, "muscles.vl.", mu.vl, "patella, patellar frame");
   addMuscle(f, "muscles.rf_vi.", mu.rf_vi, "patella, patellar frame");
   addMuscle(f, "muscles.hamstrings.", mu.hamstrings, "tibia, tibial frame");
-  f.vec("muscles.wrap_point_mm", mu.wrap_point_mm, "mm", "quadriceps via point over the distal femur, femoral frame");
-  f.num("muscles.wrap_onset_deg", mu.wrap_onset_deg, "deg", 0, 180, "flexion beyond which the quadriceps wrap over the femur");
-  f.num("muscles.wrap_blend_deg", mu.wrap_blend_deg, "deg", 0.1, 60, "flexion range over which the wrap engages");
+  f.vec("muscles.wrap_centre_mm", mu.wrap_centre_mm, "mm", "a point on the axis of the quadriceps wrap cylinder (axis along the femoral ML axis), femoral frame; default: the default trochlea's arc centre");
+  f.num("muscles.wrap_radius_mm", mu.wrap_radius_mm, "mm", 1, 100, "radius of the quadriceps wrap cylinder (default: the default groove radius 30 mm + 4 mm to the quadriceps tendon's centreline; DM's OpenSim model: 29.5 mm)");
+  f.num("muscles.wrap_onset_deg", mu.wrap_onset_deg, "deg", 0, 180, "flexion beyond which the quadriceps may wrap over the cylinder (0: wherever the path meets it)");
+  f.num("muscles.wrap_blend_deg", mu.wrap_blend_deg, "deg", 0.1, 60, "flexion range over which the wrap engages, centred on the onset");
   f.num("muscles.hamstrings_force_N", mu.hamstrings_force_N, "N", 0, 1e4, "constant hamstrings force");
   f.num("muscles.quadriceps_max_force_N", mu.quadriceps_max_force_N, "N", 1, 1e5, "cap of the controller's quadriceps force (default: 1.3 x the isometric sum of the heads, since the quadriceps work eccentrically in a bend)");
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/common/units.hpp"
+#include "engine/model/cylinder_wrap.hpp"
 #include "engine/sim/flexion_controller.hpp"
 
 namespace tkasim {
@@ -174,16 +175,21 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
   const double vastiForce = (1 - m.rf_vi_share) * quad;
   const double vmForce = vmShare * vastiForce, vlForce = (1 - vmShare) * vastiForce;
   const double rfviForce = m.rf_vi_share * quad;
-  // Quadriceps lines: patella insertion toward the origin, or over the femoral wrap point.
+  // Quadriceps lines: from the patellar insertion toward the origin, over the femoral wrap
+  // cylinder where the path meets it (weighted in beyond the wrap onset). The femur takes the
+  // opposite force on the same line of action (through the insertion), whether at the origin
+  // or, through the tendon's contact with the cylinder, at the tangent point.
   const double wrapWeight = std::clamp((flexion - m.quad_wrap_onset) / m.quad_wrap_blend + 0.5, 0.0, 1.0);
-  const Vec3 wrap_WF = femur.X_WB * m.quad_wrap_F;
+  const Vec3 wrapCentre_W = femur.X_WB * m.quad_wrap_centre_F;
+  const Vec3 wrapAxis_W = femur.X_WB.R * Vec3::UnitZ();
   auto pullQuad = [&](const MuscleLine& line, double force) {
     if (force <= 0) return;
     const Vec3 I = patella.X_WB * line.insertion_B, O = femur.X_WB * line.origin_F;
-    const Vec3 dir = ((1 - wrapWeight) * (O - I).normalized() + wrapWeight * (wrap_WF - I).normalized()).normalized();
-    const Vec3 at = (1 - wrapWeight) * O + wrapWeight * wrap_WF;
+    const Vec3 straight = (O - I).normalized();
+    const Vec3 wrapped = calcCylinderPath(O, I, wrapCentre_W, wrapAxis_W, m.quad_wrap_radius).dir_insertion_W;
+    const Vec3 dir = ((1 - wrapWeight) * straight + wrapWeight * wrapped).normalized();
     onPatella.addForceAt(force * dir, I, patella.X_WB.p);
-    onFemur.addForceAt(-force * dir, at, femur.X_WB.p);
+    onFemur.addForceAt(-force * dir, I, femur.X_WB.p);
   };
   pullQuad(m.vm, vmForce);
   pullQuad(m.vl, vlForce);

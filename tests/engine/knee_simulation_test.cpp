@@ -120,13 +120,28 @@ TEST_F(DefaultDeepKneeBend, TibiofemoralForceIsInTheTelemetricRange) {
   EXPECT_EQ(std::count(lm.begin(), lm.end(), 1.0) + std::count(ll.begin(), ll.end(), 1.0), 0);
 }
 
-TEST_F(DefaultDeepKneeBend, PatellofemoralForceIsAboveTibiofemoral) {
-  // MODEL.md: 3-7.6 BW in a deep squat, above the tibiofemoral force. This model's PF peak runs
-  // high (about 9.7 BW at 124 deg); the bound here is what it achieves, see the issue note.
+TEST_F(DefaultDeepKneeBend, PatellofemoralForceIsInTheEnvelopeAndAboveTibiofemoral) {
+  // MODEL.md section 9: 3-7.6 BW in a deep squat, above the tibiofemoral force; the issue's
+  // envelope is 2-8 BW.
   const double pf = peak("force_pf");
   EXPECT_GE(pf, 2.0);
-  EXPECT_LE(pf, 10.0);
+  EXPECT_LE(pf, 8.0);
   EXPECT_GT(pf, peak("force_tf_total"));
+}
+
+TEST_F(DefaultDeepKneeBend, QuadricepsToPatellarTendonRatioFollowsTheLiterature) {
+  // MODEL.md section 9: about 0.86 at 10 deg and 1.55 at 70 deg of flexion. The ratio is set
+  // by the patella's moment balance, so it checks the tendon lines and the quadriceps' wrap.
+  const auto& flexion = series(*result_, "flexion");
+  const auto& quad = series(*result_, "quadriceps_force");
+  const auto& tendon = series(*result_, "patellar_ligament_force");
+  auto ratioAt = [&](double f) {
+    std::size_t k = 0;
+    while (k + 1 < flexion.size() && flexion[k] < f) ++k;
+    return quad[k] / tendon[k];
+  };
+  EXPECT_NEAR(ratioAt(10), 0.86, 0.2);
+  EXPECT_NEAR(ratioAt(70), 1.55, 0.25);
 }
 
 TEST_F(DefaultDeepKneeBend, PosteriorStabilisingCamEngagesBetween60And100Deg) {
