@@ -124,9 +124,18 @@ struct LigamentParams {
   std::vector<BundleParams> bundles;
   double transition_strain = 0.06;
   double damping_Ns = 3;           // c in F_d = c * d(eps)/dt, while stretched and lengthening
-  double reference_strain = 0;     // strain at the starting pose
+  double reference_strain = 0;     // strain at the reference pose (LigamentLengthParams)
   bool wrap = false;               // wraps over the tibial wrap sphere (superficial MCL)
   std::string source;              // where the defaults come from
+};
+
+// Where the ligaments' rest lengths L0 = L / (1 + e_ref) are taken (MODEL.md section 5): at
+// each run's starting pose ("update initial ligament lengths", the default), or at the seated
+// pose of a reference flexion, the pose in which the reference strains were measured (for
+// activities that start away from it, such as a rise from a squat).
+struct LigamentLengthParams {
+  bool update_initial = true;
+  double reference_flexion_deg = 5;  // the default deep knee bend starts there
 };
 
 struct WrapSphereParams {
@@ -242,6 +251,7 @@ struct ModelParams {
   SubjectParams subject;
   std::map<std::string, LigamentParams> ligaments;
   WrapSphereParams mcl_wrap;
+  LigamentLengthParams ligament_lengths;
   MusclesParams muscles;
   ControllerParams controller;
   std::map<std::string, ContactPairParams> contact;

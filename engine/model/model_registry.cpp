@@ -102,7 +102,7 @@ void addLigament(FieldList& f, const std::string& p, LigamentParams& l) {
   f.bundles(p + "bundles", l.bundles, "bundles: origin_mm and insertion_mm in their bodies' frames, stiffness_N per unit strain");
   f.num(p + "transition_strain", l.transition_strain, "1", 0.001, 0.5, "Blankevoort transition strain e_t");
   f.num(p + "damping_Ns", l.damping_Ns, "N s", 0, 1e4, "damping c: F_d = c de/dt while stretched and lengthening");
-  f.num(p + "reference_strain", l.reference_strain, "1", -0.5, 0.5, "strain at the starting pose (L0 = L_start / (1 + e_ref))");
+  f.num(p + "reference_strain", l.reference_strain, "1", -0.5, 0.5, "strain at the reference pose, the run's starting pose unless ligament_lengths says otherwise (L0 = L / (1 + e_ref))");
   f.flag(p + "wrap", l.wrap, "path wraps over the tibial wrap sphere (mcl_wrap)");
   f.text(p + "source", l.source, {}, "where the defaults come from (documentation only)");
 }
@@ -167,6 +167,8 @@ std::vector<Field> listFields(ModelParams& m) {
   for (auto& [name, lig] : m.ligaments) addLigament(f, "ligaments." + name + ".", lig);
   f.vec("mcl_wrap.centre_mm", m.mcl_wrap.centre_mm, "mm", "wrap sphere centre on the tibia, tibial frame");
   f.num("mcl_wrap.radius_mm", m.mcl_wrap.radius_mm, "mm", 1, 60, "wrap sphere radius");
+  f.flag("ligament_lengths.update_initial", m.ligament_lengths.update_initial, "ligament rest lengths from the reference strains at each run's starting pose (false: at the seated pose of reference_flexion_deg)");
+  f.num("ligament_lengths.reference_flexion_deg", m.ligament_lengths.reference_flexion_deg, "deg", -10, 150, "flexion of the pose in which the reference strains hold, when update_initial is false");
 
   MusclesParams& mu = m.muscles;
   addMuscle(f, "muscles.vm.", mu.vm, "patella, patellar frame");

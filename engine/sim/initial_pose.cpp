@@ -30,15 +30,12 @@ double calcCloudGap(const PointCloud& cloud, const HeightSurface& surface, const
   return gap;
 }
 
-InitialPose findInitialPose(KneeSystem& system) {
-  const KneeModel& m = system.model();
-  const Activity& activity = system.activity();
-  const double t0 = activity.startTime();
-  const BodyMotion tibia = activity.calcTibiaMotion(t0);
-  const double flexion0 = activity.calcTarget(t0).angle;
+namespace {
+
+// Femur and patella seated at a flexion (the rest of the state zero): see the header.
+InitialPose seatBodies(const KneeModel& m, const BodyMotion& tibia, double flexion0) {
   InitialPose out;
   out.y = Eigen::VectorXd::Zero(kStateSize);
-
   // Femur: flexed by flexion0 about T's z, over the dwell points; Newton on (height, adduction).
   const ContactPairModel* med = findPair(m, "insert.medial_plateau");
   const ContactPairModel* lat = findPair(m, "insert.lateral_plateau");
@@ -134,8 +131,25 @@ InitialPose findInitialPose(KneeSystem& system) {
   }
   setRigidBodyAtRest(out.y.data() + kPatellaState, patellaPose(offset), m.patella);
 
-  // Ligament rest lengths from the reference strains at this pose.
-  std::vector<double> lengths = system.calcBundleLengths(t0, out.y.data());
+  return out;
+}
+
+}  // namespace
+
+InitialPose findInitialPose(KneeSystem& system) {
+  const KneeModel& m = system.model();
+  const Activity& activity = system.activity();
+  const double t0 = activity.startTime();
+  const BodyMotion tibia = activity.calcTibiaMotion(t0);
+  InitialPose out = seatBodies(m, tibia, activity.calcTarget(t0).angle);
+  const Pose X_WF = calcRigidBodyMotion(out.y.data() + kFemurState, m.femur).X_WB;
+
+  // Ligament rest lengths from the reference strains at this pose, or at the seated pose of
+  // the reference flexion when the initial lengths are not updated.
+  const LigamentLengthParams& rest = m.params.ligament_lengths;
+  const Eigen::VectorXd y_reference =
+      rest.update_initial ? out.y : seatBodies(m, tibia, units::degToRad(rest.reference_flexion_deg)).y;
+  std::vector<double> lengths = system.calcBundleLengths(t0, y_reference.data());
   std::size_t k = 0;
   for (const LigamentModel& lig : m.ligaments)
     for (std::size_t b = 0; b < lig.bundles.size(); ++b, ++k) lengths[k] /= (1 + lig.reference_strain);

@@ -2,7 +2,9 @@
 // touching their plateaus (gap |d| < 0.01 mm, found by Newton iteration on the femur's height and
 // adduction), the patella seated in the trochlear groove (gap < 0.01 mm along the groove normal),
 // bodies at rest relative to the tibia, ligament rest lengths from the reference strains
-// (L0 = L_start / (1 + e_ref)), and the controller's integral term at a static estimate.
+// (L0 = L_ref / (1 + e_ref), L_ref at this pose or, with ligament_lengths.update_initial off, at
+// the femur and patella seated the same way at ligament_lengths.reference_flexion_deg), and the
+// controller's integral term at a static estimate.
 #pragma once
 
 #include <Eigen/Core>

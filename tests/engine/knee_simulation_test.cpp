@@ -37,6 +37,36 @@ TEST(KneeSimulation, InitialPoseTouchesWithoutPenetration) {
   EXPECT_LT(std::abs(p.patella_gap_m), 1e-5);
 }
 
+// Rest lengths after findInitialPose for a model, as a run would start it.
+std::vector<double> restLengthsOf(const ModelConfig& c) {
+  const KneeModel m = KneeModel::build(c);
+  const Activity a(m.params.activity, m.ankle_T);
+  KneeSystem s(m, a);
+  findInitialPose(s);
+  return s.restLengths();
+}
+
+TEST(KneeSimulation, LigamentRestLengthsComeFromTheReferencePose) {
+  // Updated at the start (the default): a rise from 55 deg takes them at 55 deg. Not updated:
+  // at the seated pose of the reference flexion, the same as a bend that starts there.
+  ModelConfig bend = defaultModelConfig();  // starts at 5 deg
+  ModelConfig rise = defaultModelConfig();
+  rise.activity.kind = "rise";
+  rise.activity.start_flexion_deg = 55;
+  rise.activity.end_flexion_deg = 5;
+  const std::vector<double> atBend = restLengthsOf(bend), atRiseStart = restLengthsOf(rise);
+  rise.ligament_lengths.update_initial = false;
+  rise.ligament_lengths.reference_flexion_deg = bend.activity.start_flexion_deg;
+  const std::vector<double> atReference = restLengthsOf(rise);
+  ASSERT_EQ(atBend.size(), atReference.size());
+  double largestChange = 0;
+  for (std::size_t k = 0; k < atBend.size(); ++k) {
+    EXPECT_NEAR(atReference[k], atBend[k], 1e-12) << "bundle " << k;
+    largestChange = std::max(largestChange, std::abs(atRiseStart[k] - atBend[k]) / atBend[k]);
+  }
+  EXPECT_GT(largestChange, 0.05);  // some bundle is > 5 % longer or shorter at 55 deg
+}
+
 TEST(KneeSimulation, TwoRunsAreBitIdentical) {
   const RunResult a = simulate(shortBend()), b = simulate(shortBend());
   ASSERT_EQ(a.status, RunStatus::Completed) << a.message;
