@@ -147,6 +147,7 @@ KneeModel KneeModel::build(const ModelParams& p) {
   m.vl = {mm(mu.vl.origin_mm), mm(mu.vl.insertion_mm)};
   m.rf_vi = {mm(mu.rf_vi.origin_mm), mm(mu.rf_vi.insertion_mm)};
   m.hamstrings = {mm(mu.hamstrings.origin_mm), mm(mu.hamstrings.insertion_mm)};
+  m.dome_centre_P = Vec3((pa.dome_radius_mm - pa.dome_height_mm) * kMm, 0, 0);
   m.quad_wrap_centre_F = mm(mu.wrap_centre_mm);
   m.quad_wrap_radius = mu.wrap_radius_mm * kMm;
   m.quad_wrap_onset = mu.wrap_onset_deg * kDeg;

@@ -73,6 +73,7 @@ struct KneeModel {
   double wrap_radius = 0;
 
   MuscleLine vm, vl, rf_vi, hamstrings;
+  Vec3 dome_centre_P = Vec3::Zero();  // centre of the patellar dome's sphere, patellar frame
   Vec3 quad_wrap_centre_F = Vec3::Zero();  // quadriceps wrap cylinder, axis along femoral z
   double quad_wrap_radius = 0;
   double quad_wrap_onset = 0, quad_wrap_blend = 0;  // [rad]

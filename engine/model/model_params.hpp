@@ -169,7 +169,7 @@ struct ControllerParams {
   double ki_N_per_deg = 1500;      // on its integral (the flexion angle error)
   double kd_N_s2_per_deg = 0.5;    // on its derivative (filtered)
   double derivative_filter_s = 0.01;
-  double vm_share_gain_per_mm_s = 0.5;  // VM share rate per mm of patellar ML drift
+  double vm_share_gain_per_mm_s = 0.02;  // VM share rate per mm of the dome centre's ML drift from its seat
   double vm_share_initial = 0.4;
   double saturation_time_limit_s = 1.0;  // stop when capped this long
 };

@@ -187,7 +187,7 @@ std::vector<Field> listFields(ModelParams& m) {
   f.num("controller.ki_N_per_deg", c.ki_N_per_deg, "N/deg", 0, 1e7, "gain on the flexion angle error (integral of speed error)");
   f.num("controller.kd_N_s2_per_deg", c.kd_N_s2_per_deg, "N s^2/deg", 0, 1e5, "gain on the flexion acceleration error (filtered)");
   f.num("controller.derivative_filter_s", c.derivative_filter_s, "s", 1e-4, 1, "time constant of the derivative filter");
-  f.num("controller.vm_share_gain_per_mm_s", c.vm_share_gain_per_mm_s, "1/(mm s)", 0, 100, "VM share rate per mm of patellar ML drift");
+  f.num("controller.vm_share_gain_per_mm_s", c.vm_share_gain_per_mm_s, "1/(mm s)", 0, 100, "VM share rate per mm of ML drift of the patellar dome centre from where it seated while settling (slow: the VM/VL split corrects drift over seconds; at 0.5 it saturates within a second of the bend)");
   f.num("controller.vm_share_initial", c.vm_share_initial, "1", 0.05, 0.95, "initial VM share of VM + VL");
   f.num("controller.saturation_time_limit_s", c.saturation_time_limit_s, "s", 0.01, 100, "stop when the quadriceps stay capped this long");
 

@@ -156,6 +156,7 @@ InitialPose findInitialPose(KneeSystem& system) {
   system.setRestLengths(lengths);
   system.setHipRestZ((X_WF * m.hip_F).z());
 
+
   // Controller: static estimate of the quadriceps force, the moment of the weight about the
   // knee over a 40 mm patellar-tendon lever arm.
   const Vec3 com_W = X_WF * m.femur.com_B;
@@ -163,6 +164,8 @@ InitialPose findInitialPose(KneeSystem& system) {
   out.y(kControlState) = std::min(m.quad_max_force, m.femur.mass * units::kGravity * lever / 0.04);
   out.y(kControlState + 1) = 0;
   out.y(kControlState + 2) = m.params.controller.vm_share_initial;
+  const Pose X_WP = calcRigidBodyMotion(out.y.data() + kPatellaState, m.patella).X_WB;
+  out.y(kControlState + 3) = (X_WF.inverse() * (X_WP * m.dome_centre_P)).z();
   return out;
 }
 

@@ -11,6 +11,8 @@
 namespace tkasim {
 namespace {
 
+constexpr double kSeatTau_s = 0.05;  // the seated patellar ML position follows it while settling
+
 // Relative angular velocity w_rel (in T) = fdot z + adot Rz(f) x + rdot Rz(f) Rx(a) y.
 Vec3 calcAngleRates(const JointAngles& j, const Vec3& wRel_T) {
   Mat3 E;
@@ -224,8 +226,12 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
   }
   ydot[kControlState] = ctl.integral_rate;
   ydot[kControlState + 1] = ctl.filter_rate;
-  const double mlShift = (femur.X_WB.inverse() * patella.X_WB.p).z();
-  const double shareRate = m.vm_share_gain * mlShift;
+  // VM/VL split: countering the drift of the dome centre's ML position in the femoral frame
+  // (not the patellar frame's origin, which also moves with tilt) from where the patella seated
+  // itself while settling: c[3] follows it with time constant kSeatTau_s until t = 0, then holds.
+  const double domeMl = (femur.X_WB.inverse() * (patella.X_WB * m.dome_centre_P)).z();
+  const double shareRate = m.vm_share_gain * (domeMl - c[3]);
+  ydot[kControlState + 3] = t < 0 ? (domeMl - c[3]) / kSeatTau_s : 0.0;
   ydot[kControlState + 2] = (c[2] >= 0.95 && shareRate > 0) || (c[2] <= 0.05 && shareRate < 0) ? 0.0 : shareRate;
 
   bool finite = true;

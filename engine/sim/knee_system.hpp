@@ -6,6 +6,8 @@
 //   [28]     controller integral term F_I [N]
 //   [29]     filtered flexion speed [rad/s] (derivative filter state)
 //   [30]     VM share of VM + VL [-]
+//   [31]     seated ML position of the patellar dome centre in F [m]: follows it while settling
+//            (t < 0; time constant 0.05 s), then holds; the VM share counters drift from it
 // Newton-Euler per free body about its COM in W: m a = F, I_W w' = tau - w x I_W w,
 // q' = 1/2 (0, w) (x) q. Every force element applies equal and opposite wrenches.
 // Flexion (f), adduction (a) and axial rotation (r) of F relative to T: R_TF = Rz(f) Rx(a) Ry(r).
@@ -21,7 +23,7 @@
 
 namespace tkasim {
 
-inline constexpr int kStateSize = 31;
+inline constexpr int kStateSize = 32;
 inline constexpr int kFemurState = 0, kPatellaState = 13, kInsertState = 26, kControlState = 28;
 
 struct JointAngles {

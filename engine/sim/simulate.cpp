@@ -58,6 +58,7 @@ Eigen::VectorXd absoluteTolerances(const IntegratorParams& p) {
   tol(kControlState) = 1e3 * pos;  // N
   tol(kControlState + 1) = vel;    // rad/s
   tol(kControlState + 2) = pos;
+  tol(kControlState + 3) = pos;  // m
   return tol;
 }
 

@@ -174,6 +174,18 @@ TEST_F(DefaultDeepKneeBend, QuadricepsToPatellarTendonRatioFollowsTheLiterature)
   EXPECT_NEAR(ratioAt(70), 1.55, 0.25);
 }
 
+TEST_F(DefaultDeepKneeBend, PatellaTracksTheGrooveWithoutSaturatingTheVastiSplit) {
+  // The dome stays seated: tilt below 15 deg (a patella tilted further rides on one facet), and
+  // the VM/VL controller corrects drift without sitting at its bounds (0.05, 0.95).
+  const auto& tilt = series(*result_, "patella_tilt");
+  const auto& share = series(*result_, "vm_share");
+  for (std::size_t k = 0; k < tilt.size(); ++k) {
+    ASSERT_LT(std::abs(tilt[k]), 15.0) << "sample " << k;
+    ASSERT_GT(share[k], 0.06) << "sample " << k;
+    ASSERT_LT(share[k], 0.94) << "sample " << k;
+  }
+}
+
 TEST_F(DefaultDeepKneeBend, PosteriorStabilisingCamEngagesBetween60And100Deg) {
   const auto& cam = series(*result_, "force_cam_posterior");
   const auto& flexion = series(*result_, "flexion");
