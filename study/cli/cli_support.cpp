@@ -37,6 +37,19 @@ void createParentFolder(const std::filesystem::path& output) {
   }
 }
 
+std::filesystem::path prepareOutputFile(const std::string& given, const std::string& name,
+                                        bool continuing, bool overwrite,
+                                        const std::string& resume_effect) {
+  const std::filesystem::path output =
+      given.empty() ? makeDefaultOutput(name) : std::filesystem::path(given);
+  if (std::filesystem::exists(output) && !continuing && !overwrite) {
+    throw InputError(output.string() + " exists: pass --resume to " + resume_effect +
+                     ", or --overwrite to start afresh");
+  }
+  createParentFolder(output);
+  return output;
+}
+
 std::string readCommandLine() {
   std::ifstream in("/proc/self/cmdline", std::ios::binary);
   std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

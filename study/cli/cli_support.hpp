@@ -23,6 +23,12 @@ void runCommand(const std::function<int()>& body);
 std::filesystem::path makeDefaultOutput(const std::string& name);
 // Creates the folder of an output file when it does not exist.
 void createParentFolder(const std::filesystem::path& output);
+// The results file of a command: `given`, or results/<name>.h5 when empty; refuses an existing
+// file unless the command continues it (--resume) or --overwrite is set ("<file> exists: pass
+// --resume to <resume_effect>, or --overwrite to start afresh"); creates its folder.
+std::filesystem::path prepareOutputFile(const std::string& given, const std::string& name,
+                                        bool continuing, bool overwrite,
+                                        const std::string& resume_effect);
 
 // The command line of this process (/proc/self/cmdline), for provenance.
 std::string readCommandLine();

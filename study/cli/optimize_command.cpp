@@ -54,15 +54,9 @@ int runOptimizeCommand(const OptimizeCommandOptions& options) {
     }
     spec.optimizer.max_evaluations = options.max_evaluations;
   }
-  const std::filesystem::path output = options.output.empty()
-                                           ? makeDefaultOutput(spec.model.name)
-                                           : std::filesystem::path(options.output);
-  if (std::filesystem::exists(output) && !options.resume && !options.overwrite) {
-    throw InputError(output.string() +
-                     " exists: pass --resume to continue it (its evaluations are reused), or "
-                     "--overwrite to start afresh");
-  }
-  createParentFolder(output);
+  const std::filesystem::path output =
+      prepareOutputFile(options.output, spec.model.name, options.resume, options.overwrite,
+                        "continue it (its evaluations are reused)");
   OptimizeOptions run_options;
   run_options.output = output;
   run_options.best_model = options.best_model;

@@ -29,16 +29,10 @@ int runStudyCommand(const StudyCommandOptions& options) {
     }
     return 0;
   }
-  const std::filesystem::path output = options.output.empty()
-                                           ? makeDefaultOutput(study.spec.name)
-                                           : std::filesystem::path(options.output);
   const bool resume = options.resume || options.rerun_failed;
-  if (std::filesystem::exists(output) && !resume && !options.overwrite) {
-    throw InputError(output.string() +
-                     " exists: pass --resume to complete it (cases already in it with the same "
-                     "hash are kept), or --overwrite to start afresh");
-  }
-  createParentFolder(output);
+  const std::filesystem::path output =
+      prepareOutputFile(options.output, study.spec.name, resume, options.overwrite,
+                        "complete it (cases already in it with the same hash are kept)");
   StudyOptions study_options;
   study_options.output = output;
   study_options.threads = options.threads;
