@@ -160,11 +160,8 @@ TEST_F(DmDeepKneeBend, SparseAndCommittedModelsAgree) {
   const Bend b = bendOf(*baseline_), s = bendOf(*sparse_);
   auto rel = [](double x, double y) { return std::abs(x - y) / std::abs(y); };
   EXPECT_LT(rel(peak(s.total_N), peak(b.total_N)), 0.04);
-  // The medial/lateral split at the 3.4 mm clouds' ~140 points per condyle moves by up to ~8 %
-  // at maximum flexion (the total by 0.1 %); at 0.78 mm it is within 0.6 % of 1.6 mm
-  // (scripts/dm_report --density).
-  EXPECT_LT(rel(peak(s.medial_N), peak(b.medial_N)), 0.10);
-  EXPECT_LT(rel(peak(s.lateral_N), peak(b.lateral_N)), 0.10);
+  EXPECT_LT(rel(peak(s.medial_N), peak(b.medial_N)), 0.06);
+  EXPECT_LT(rel(peak(s.lateral_N), peak(b.lateral_N)), 0.06);
   EXPECT_LT(rel(peak(s.pf_N), peak(b.pf_N)), 0.07);
   std::printf("sparse vs committed DM: largest AP difference %.2f mm\n", largestApDifference(s, b));
   EXPECT_LT(largestApDifference(s, b), 0.8);
