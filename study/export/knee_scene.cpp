@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "engine/common/input_error.hpp"
+#include "engine/model/cylinder_wrap.hpp"
 
 namespace tkasim::study {
 namespace {
@@ -57,6 +58,35 @@ std::vector<Vec3> calcBundlePolyline(const Vec3& O, const Vec3& I, const Vec3& c
     out.push_back(centre + radius * d.normalized());
   }
   out.push_back(I);
+  return out;
+}
+
+// Points of a quadriceps head's path [m], insertion to origin: over the femoral wrap cylinder
+// (a helix between the tangent points, engine/model/cylinder_wrap.hpp) or, when the path misses
+// it, the same number of points along the straight line.
+std::vector<Vec3> calcQuadricepsPolyline(const Vec3& I, const Vec3& O, const Vec3& centre,
+                                         const Vec3& axis, double radius) {
+  constexpr int kArcPieces = 8;
+  const BundlePath path = calcCylinderPath(O, I, centre, axis, radius);
+  std::vector<Vec3> out{I};
+  if (!path.wrapped) {
+    for (int k = 0; k <= kArcPieces; ++k) out.push_back(I + (O - I) * ((k + 1.0) / (kArcPieces + 2)));
+    out.push_back(O);
+    return out;
+  }
+  const auto radial = [&](const Vec3& p) { return Vec3((p - centre) - (p - centre).dot(axis) * axis); };
+  const Vec3 a = radial(path.tangent_insertion_W), b = radial(path.tangent_origin_W);
+  const double za = (path.tangent_insertion_W - centre).dot(axis);
+  const double zb = (path.tangent_origin_W - centre).dot(axis);
+  const double angle = std::atan2(a.cross(b).norm(), a.dot(b));
+  for (int k = 0; k <= kArcPieces; ++k) {
+    const double s = double(k) / kArcPieces;
+    const Vec3 d = angle > 1e-9 ? Vec3((std::sin((1 - s) * angle) * a + std::sin(s * angle) * b) /
+                                       std::sin(angle))
+                                : a;
+    out.push_back(centre + radius * d.normalized() + ((1 - s) * za + s * zb) * axis);
+  }
+  out.push_back(O);
   return out;
 }
 
@@ -158,15 +188,20 @@ std::vector<PolyPiece> buildScenePieces(const KneeModel& model, const SceneGeome
     }
   pieces.push_back(std::move(ligaments));
 
-  // Muscle lines are drawn straight, origin to insertion (the quadriceps' wrap over the
-  // trochlea in deep flexion, engine/sim/knee_system.cpp, is not drawn).
+  // Muscle lines: the quadriceps heads over the femoral wrap cylinder where their paths meet it
+  // (the geometric path; engine/sim/knee_system.cpp also blends it in by the wrap onset),
+  // the hamstrings straight.
   PolyPiece muscles = makePiece("muscles: vm, vl, rf_vi (patella to femur), hamstrings (femur to tibia)");
   const std::pair<const MuscleLine*, double> quads[] = {
       {&model.vm, loads.vm_N}, {&model.vl, loads.vl_N}, {&model.rf_vi, loads.rf_vi_N}};
+  const Vec3 quadWrapCentre_W = poses.femur * model.quad_wrap_centre_F;
+  const Vec3 quadWrapAxis_W = poses.femur.R * Vec3::UnitZ();
   int part = 0;
   for (const auto& [line, force] : quads)
-    addLine(muscles, {poses.patella * line->insertion_B, poses.femur * line->origin_F}, BodyId::Patella,
-            part++, force);
+    addLine(muscles,
+            calcQuadricepsPolyline(poses.patella * line->insertion_B, poses.femur * line->origin_F,
+                                   quadWrapCentre_W, quadWrapAxis_W, model.quad_wrap_radius),
+            BodyId::Patella, part++, force);
   addLine(muscles, {poses.femur * model.hamstrings.origin_F, poses.tibia * model.hamstrings.insertion_B},
           BodyId::Tibia, part, loads.hamstrings_N);
   pieces.push_back(std::move(muscles));

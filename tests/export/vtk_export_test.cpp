@@ -170,7 +170,7 @@ TEST_F(VtkExportTest, PvdListsTheFramesAndEachVtpIsWellFormedWithTheModelsCounts
     EXPECT_EQ(pieces[3].lines, bundles);
     EXPECT_EQ(pieces[3].points, bundlePoints);
     EXPECT_EQ(pieces[4].lines, 4u);
-    EXPECT_EQ(pieces[4].points, 8u);
+    EXPECT_EQ(pieces[4].points, 3 * 11u + 2u);  // quadriceps heads over the wrap cylinder, hamstrings
   }
 
   // A second, shorter export into the same folder leaves no frames of the first behind.
