@@ -188,8 +188,12 @@ bool KneeSystem::evaluate(double t, const double* y, double* ydot, KneeSnapshot*
     if (force <= 0) return;
     const Vec3 I = patella.X_WB * line.insertion_B, O = femur.X_WB * line.origin_F;
     const Vec3 straight = (O - I).normalized();
-    const Vec3 wrapped = calcCylinderPath(O, I, wrapCentre_W, wrapAxis_W, m.quad_wrap_radius).dir_insertion_W;
-    const Vec3 dir = ((1 - wrapWeight) * straight + wrapWeight * wrapped).normalized();
+    const Vec3 dir =
+        wrapWeight > 0
+            ? Vec3(((1 - wrapWeight) * straight +
+                    wrapWeight * calcCylinderPath(O, I, wrapCentre_W, wrapAxis_W, m.quad_wrap_radius).dir_insertion_W)
+                       .normalized())
+            : straight;
     onPatella.addForceAt(force * dir, I, patella.X_WB.p);
     onFemur.addForceAt(-force * dir, I, femur.X_WB.p);
   };
