@@ -105,6 +105,17 @@ struct KneeModel {
   // over the foot, at ground x = com_ahead_of_ankle [m] (activity.upper_body_over_foot).
   bool upper_body_over_foot = false;
   double com_ahead_of_ankle = 0;
+  // activity.kind = passive_flexion (engine/MODEL.md section 7b): a supine leg (gravity along
+  // -x of the femur, whose hip holds the thigh), the tibia held, the femur flexed by a servo
+  // torque about its ML axis, K (theta_d - theta) + C (theta_d' - theta'), every muscle at
+  // passive_activation of its maximum; the shank's weight acts on the femur through the knee
+  // as the load m_shank+foot g x_F at the shank's COM shank_com_T (the femur does not carry the
+  // upper body then).
+  bool passive_flexion = false;
+  double flexion_servo_stiffness = 0, flexion_servo_damping = 0;  // [N m/rad], [N m s/rad]
+  double passive_quadriceps_force = 0;                            // [N]
+  double passive_vm_share = 0.5;                                  // VM / (VM + VL) [-]
+  Vec3 shank_com_T = Vec3::Zero();                                // shank + foot COM in T [m]
 
   Vec3 wrap_centre_T = Vec3::Zero();  // MCL wrap sphere on the tibia [m]
   double wrap_radius = 0;

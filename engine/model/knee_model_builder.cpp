@@ -32,6 +32,7 @@ BodyId bodyOf(const std::string& name, const std::string& key) {
 constexpr double kThighMass = 0.1416, kThighCom = 0.4095, kThighGyration = 0.329,
                  kThighLongGyration = 0.149;
 constexpr double kShankMass = 0.0433, kFootMass = 0.0137, kShankLongGyration = 0.103;
+constexpr double kShankCom = 0.4459;  // from the knee, fraction of the shank's length
 constexpr double kThighLength = 0.2425, kShankLength = 0.2493;  // of body height
 
 // Built-in features of the generator that a design may switch off.
@@ -116,6 +117,10 @@ KneeModel KneeModel::build(const ModelParams& p) {
   m.shank_foot_mass = (kShankMass + kFootMass) * M;
   m.upper_body_mass = s.leg_share * (M - 2 * (thighMass + m.shank_foot_mass));
   throwUnless(m.upper_body_mass > 0, "subject.leg_share leaves no upper-body load on the hip");
+  m.passive_flexion = p.activity.kind == "passive_flexion";
+  if (m.passive_flexion) m.upper_body_mass = 0;  // supine: the upper body lies on the table
+  // Shank (COM at kShankCom of its length from the knee) and foot (at the ankle) together.
+  m.shank_com_T = (kShankMass * kShankCom + kFootMass) / (kShankMass + kFootMass) * m.ankle_T;
   const Vec3 thighCom_F = m.hip_F - Vec3(0, kThighCom * thighLength, 0);
   const double mass = thighMass + m.upper_body_mass;
   const Vec3 com = (thighMass * thighCom_F + m.upper_body_mass * m.hip_F) / mass;
@@ -166,6 +171,14 @@ KneeModel KneeModel::build(const ModelParams& p) {
   m.rf_vi_share = mu.rf_vi.max_force_N / quadSum;
   m.quad_max_force = mu.quadriceps_max_force_N;
   m.hamstrings_force = mu.hamstrings_force_N;
+  if (m.passive_flexion) {
+    const double act = p.activity.passive_muscle_activation;
+    m.passive_quadriceps_force = act * quadSum;
+    m.passive_vm_share = mu.vm.max_force_N / (mu.vm.max_force_N + mu.vl.max_force_N);
+    m.hamstrings_force = act * mu.hamstrings.max_force_N;
+    m.flexion_servo_stiffness = p.activity.flexion_servo_stiffness_Nm_per_deg / kDeg;
+    m.flexion_servo_damping = p.activity.flexion_servo_damping_Nm_s_per_deg / kDeg;
+  }
 
   const ControllerParams& c = p.controller;
   m.kp = c.kp_N_s_per_deg / kDeg;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "engine/common/input_error.hpp"
 #include "engine/common/key_suggestion.hpp"
@@ -207,6 +208,23 @@ void validateModelConfig(const ModelConfig& m, const std::string& file) {
     throw InputError("a rise needs end_flexion_deg < start_flexion_deg" +
                          flexions("55 and 0: the defaults, 5 and 120, are a bend's"),
                      file, 0, "activity.end_flexion_deg");
+  // A passive flexion: why each of its settings must be as it is, by key (first failing wins).
+  const std::pair<bool, std::pair<const char*, std::string>> passiveRules[] = {
+      {a.end_flexion_deg > a.start_flexion_deg,
+       {"activity.end_flexion_deg", "a passive flexion needs end_flexion_deg > start_flexion_deg" +
+                                        flexions("0 and 90, OpenSim-JAM's passive flexion")}},
+      {a.solver == "dynamic",
+       {"activity.solver",
+        "a passive flexion needs the dynamic solver: its flexion servo is not an unknown of the "
+        "quasi-static one"}},
+      {a.start_pose == "seated",
+       {"activity.start_pose",
+        "a passive flexion starts seated and settles in the hold (start_pose = \"seated\", as "
+        "OpenSim-JAM's): the equilibrium start solves for the quadriceps force, which a passive "
+        "flexion holds at passive_muscle_activation"}}};
+  if (a.kind == "passive_flexion")
+    for (const auto& [ok, why] : passiveRules)
+      if (!ok) throw InputError(why.second, file, 0, why.first);
   if (a.tibia_axial == "free" && a.solver != "dynamic")
     throw InputError(
         "a free tibia (tibia_axial = \"free\") needs the dynamic solver: the "

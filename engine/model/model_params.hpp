@@ -203,7 +203,7 @@ struct ContactPairParams {
 };
 
 struct ActivityParams {
-  std::string kind = "deep_knee_bend";  // deep_knee_bend, rise, loops
+  std::string kind = "deep_knee_bend";  // deep_knee_bend, rise, loops, passive_flexion
   double start_flexion_deg = 5;
   double end_flexion_deg = 120;
   double duration_s = 6;
@@ -225,6 +225,11 @@ struct ActivityParams {
   // by the foot-ankle complex's torsional stiffness (0: free, the Kansas knee simulator's ankle).
   std::string tibia_axial = "prescribed";
   double ankle_axial_stiffness_Nm_per_deg = 0;
+  // passive_flexion (engine/MODEL.md section 7b): a supine leg whose flexion a servo prescribes,
+  // every muscle at this fraction of its maximum force (OpenSim-JAM's passive flexion: 0.02).
+  double passive_muscle_activation = 0.02;
+  double flexion_servo_stiffness_Nm_per_deg = 100;
+  double flexion_servo_damping_Nm_s_per_deg = 2;
   // How the activity is solved: "dynamic" (forward dynamics, engine/sim/knee_system.hpp) or
   // "quasi_static" (the static equilibrium at each output flexion, engine/sim/quasi_static.hpp).
   std::string solver = "dynamic";

@@ -411,8 +411,10 @@ void addFixedFields(Builder& f) {
   f.markContactPairs();
 
   const auto a = m / &ModelParams::activity;
-  f.text("activity.kind", a / &ActivityParams::kind, {"deep_knee_bend", "rise", "loops"},
-         "the activity");
+  f.text("activity.kind", a / &ActivityParams::kind,
+         {"deep_knee_bend", "rise", "loops", "passive_flexion"},
+         "the activity (passive_flexion: a supine leg flexed by a servo, muscles at "
+         "passive_muscle_activation, engine/MODEL.md section 7b)");
   f.num("activity.start_flexion_deg", a / &ActivityParams::start_flexion_deg, "deg", 0, 150,
         "flexion at the start (the defaults are a bend's: a rise sets both ends, e.g. 55 -> 0)");
   f.num("activity.end_flexion_deg", a / &ActivityParams::end_flexion_deg, "deg", 0, 150,
@@ -458,6 +460,16 @@ void addFixedFields(Builder& f) {
         a / &ActivityParams::ankle_axial_stiffness_Nm_per_deg, "N m/deg", 0, 1000,
         "tibia_axial = free: torsional stiffness of the foot-ankle complex about the tibial axis "
         "(0: free)");
+  f.num("activity.passive_muscle_activation", a / &ActivityParams::passive_muscle_activation, "1",
+        0, 1,
+        "passive_flexion: every muscle's force as this fraction of its maximum force (0.02: "
+        "OpenSim-JAM's passive flexion of the DM knee)");
+  f.num("activity.flexion_servo_stiffness_Nm_per_deg",
+        a / &ActivityParams::flexion_servo_stiffness_Nm_per_deg, "N m/deg", 0.1, 1e5,
+        "passive_flexion: the flexion servo's torque per degree of flexion error");
+  f.num("activity.flexion_servo_damping_Nm_s_per_deg",
+        a / &ActivityParams::flexion_servo_damping_Nm_s_per_deg, "N m s/deg", 0, 1e4,
+        "passive_flexion: the flexion servo's torque per degree/s of flexion speed error");
   f.text("activity.solver", a / &ActivityParams::solver, {"dynamic", "quasi_static"},
          "dynamic (forward dynamics) or quasi_static (static equilibrium at each output flexion)");
   f.num("activity.quasi_static_step_deg", a / &ActivityParams::quasi_static_step_deg, "deg", 0.01,

@@ -11,7 +11,7 @@ Activity::Activity(const ActivityParams& a, const Vec3& ankle_T)
     : settle_(a.settle_s),
       end_(a.duration_s),
       start_(a.start_flexion_deg * kDeg),
-      leanRatio_(a.shank_lean_ratio),
+      leanRatio_(a.kind == "passive_flexion" ? 0.0 : a.shank_lean_ratio),  // supine: tibia held
       leanMax_(a.ankle_dorsiflexion_max_deg * kDeg),
       subtalar_(a.subtalar_deg * kDeg),
       axial_(a.tibial_rotation_deg * kDeg),

@@ -14,6 +14,8 @@
 // max = ankle_dorsiflexion_max_deg, w = 5 deg). Axial rotation (+ internal) =
 // tibial_rotation_deg + tibial_rotation_per_dorsiflexion * lean: with the foot fixed, dorsiflexion
 // about the oblique ankle axes turns the tibia internally (engine/MODEL.md section 7).
+// A passive flexion (engine/MODEL.md section 7b) holds the tibia (no lean, constant subtalar and
+// axial rotations) and flexes the femur by the flexion servo along the same smooth step.
 // The squat's balance (upper_body_over_foot, com_ahead_of_ankle_mm) is a load on the femur:
 // KneeModel's upper_body_over_foot, applied by stage 5 (knee_stages.hpp).
 #pragma once

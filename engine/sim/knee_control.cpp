@@ -13,6 +13,15 @@ constexpr double kMinVmShare = 0.05, kMaxVmShare = 0.95;
 void calcControl(const KneeModel& m, double t, const FlexionTarget& target, const double* y,
                  KneeData& data) {
   const double* c = y + kControlState;
+  if (m.passive_flexion) {  // the servo flexes; the muscles stay at their passive force
+    KneeControl& out = data.control;
+    out = KneeControl{};
+    out.target = target;
+    out.drive = {m.passive_quadriceps_force, m.passive_vm_share};
+    out.flexion_servo_torque = m.flexion_servo_stiffness * (target.angle - data.knee.flexion) +
+                               m.flexion_servo_damping * (target.speed - data.flexion_rate);
+    return;
+  }
   const FlexionControllerOutput ctl =
       calcFlexionController({m.kp, m.ki, m.kd, m.derivative_filter, m.quad_max_force}, c[0], c[1],
                             data.flexion_rate, target.speed, target.acceleration);

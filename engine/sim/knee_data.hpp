@@ -36,6 +36,9 @@ struct KneeControl {
   MuscleDrive drive;
   bool saturated = false;  // the quadriceps force is at its cap
   double integral_rate = 0, filter_rate = 0, vm_share_rate = 0, seat_rate = 0;
+  // passive_flexion: the flexion servo's torque on the femur about its ML axis (+ flexing; the
+  // tibia takes the reaction) [N m].
+  double flexion_servo_torque = 0;
 };
 
 struct KneeData {

@@ -118,6 +118,7 @@ void KneeMeasures::record(const KneeData& s) {
   put(s.hip_force_W.y());
   put(s.hip_force_W.z());
   put(-s.hip_torque_W.z());
+  put(s.control.flexion_servo_torque);
   put(s.ground_reaction_W.x());
   put(s.ground_reaction_W.y());
   put(s.ground_reaction_W.z());

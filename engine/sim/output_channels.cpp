@@ -76,6 +76,9 @@ const std::vector<Entry>& getEntries() {
     add("hip_extension_moment", "N m",
         "hip extensors' torque on the femur that holds the upper body's COM over the foot, about "
         "-z of ground (+ extending the hip)");
+    add("flexion_servo_moment", "N m",
+        "passive_flexion: the flexion servo's torque on the femur about its ML axis (+ flexing): "
+        "the moment that flexes the passive knee; 0 in other activities");
     add("ground_reaction_x", "N", "ground reaction from the ankle reaction, ground x");
     add("ground_reaction_y", "N", "ground reaction from the ankle reaction, ground y");
     add("ground_reaction_z", "N", "ground reaction from the ankle reaction, ground z");

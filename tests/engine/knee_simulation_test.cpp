@@ -87,6 +87,42 @@ TEST(KneeSimulation, RisesCompleteWithTheDefaults) {
   }
 }
 
+// A passive flexion (engine/MODEL.md section 7b): the tibia stays where it is held, nothing
+// loads the hip, the muscles stay at 2 % of their maxima, and the servo takes the femur to the
+// end flexion; once the target stops (zero desired speed), the servo's torque is its static
+// law, K (theta_d - theta) - C theta', with theta' the flexion's rate from the samples.
+TEST(KneeSimulation, PassiveFlexionFollowsItsServoWithTheTibiaHeld) {
+  ModelConfig c = defaultModelConfig();
+  c.activity.kind = "passive_flexion";
+  c.activity.start_pose = "seated";
+  c.activity.start_flexion_deg = 0;
+  c.activity.end_flexion_deg = 60;
+  c.activity.duration_s = 1;
+  c.activity.settle_s = 0.2;
+  const RunResult r = simulate(c);
+  ASSERT_EQ(r.status, RunStatus::Completed) << r.message;
+  const auto &fl = series(r, "flexion"), &target = series(r, "flexion_desired");
+  const auto& servo = series(r, "flexion_servo_moment");
+  const std::size_t n = fl.size();
+  EXPECT_NEAR(fl.back(), 60, 0.5);
+  for (const char* held : {"pose.tibia.x", "pose.tibia.y", "pose.tibia.z", "pose.tibia.qx",
+                           "pose.tibia.qy", "pose.tibia.qz"}) {
+    const auto& v = series(r, held);
+    EXPECT_EQ(*std::min_element(v.begin(), v.end()), *std::max_element(v.begin(), v.end())) << held;
+  }
+  for (const char* zero : {"hip_force_x", "hip_force_y", "hip_force_z", "hip_extension_moment"})
+    EXPECT_EQ(series(r, zero).back(), 0.0) << zero;
+  EXPECT_NEAR(series(r, "quadriceps_force").back(), 0.02 * (1444 + 2255 + 1873), 1e-9);
+  // the servo's moment at the last sample from its law (rate by a backward difference)
+  const double dt = series(r, "time")[n - 1] - series(r, "time")[n - 2];
+  const double rate = (fl[n - 1] - fl[n - 2]) / dt;  // [deg/s]
+  const double K = c.activity.flexion_servo_stiffness_Nm_per_deg,
+               C = c.activity.flexion_servo_damping_Nm_s_per_deg;
+  EXPECT_NEAR(servo.back(), K * (target.back() - fl.back()) - C * rate,
+              0.05 * std::abs(servo.back()) + 0.2);
+  EXPECT_GT(std::abs(servo.back()), 0.5);  // the passive knee needs a moment to stay flexed
+}
+
 TEST(KneeSimulation, TwoRunsAreBitIdentical) {
   const RunResult a = simulate(shortBend()), b = simulate(shortBend());
   ASSERT_EQ(a.status, RunStatus::Completed) << a.message;

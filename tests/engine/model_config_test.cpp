@@ -66,6 +66,22 @@ TEST(ModelConfig, AnInconsistentModelIsReportedAtTheLineOfItsKey) {
       << e;
   e = errorOf("[activity]\nsolver = \"quasi_static\"\ntibia_axial = \"free\"\n");
   EXPECT_NE(e.find("bad.toml:3: key 'activity.tibia_axial': a free tibia"), std::string::npos) << e;
+  e = errorOf("[activity]\nkind = \"passive_flexion\"\nstart_flexion_deg = 0\n");
+  EXPECT_NE(e.find("bad.toml:1: key 'activity.start_pose': a passive flexion starts seated"),
+            std::string::npos)
+      << e;  // the default start_pose, "equilibrium", is rejected at the activity's section
+  e = errorOf(
+      "[activity]\nkind = \"passive_flexion\"\nstart_pose = \"seated\"\nsolver = "
+      "\"quasi_static\"\n");
+  EXPECT_NE(e.find("bad.toml:4: key 'activity.solver': a passive flexion needs the dynamic"),
+            std::string::npos)
+      << e;
+  e = errorOf(
+      "[activity]\nkind = \"passive_flexion\"\nstart_pose = \"seated\"\nstart_flexion_deg = "
+      "90\nend_flexion_deg = 0\n");
+  EXPECT_NE(e.find("bad.toml:5: key 'activity.end_flexion_deg': a passive flexion needs"),
+            std::string::npos)
+      << e;
   e = errorOf("[ligaments.NEW]\norigin_body = \"femur\"\n");  // no bundles: at its section
   EXPECT_NE(e.find("bad.toml:1: key 'ligaments.NEW.bundles'"), std::string::npos) << e;
 }

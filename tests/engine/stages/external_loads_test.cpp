@@ -72,5 +72,71 @@ TEST(ExternalLoads, HipAndGroundLoadsBalanceWhatActsOnTheShank) {
   EXPECT_NEAR(d.hip_force_W.y(), -m.upper_body_mass * units::kGravity, 1e-12);
 }
 
+// A passive flexion (engine/MODEL.md section 7b): the servo torque is K (theta_d - theta) +
+// C (theta_d' - theta') about the femur's ML axis, its reaction on the tibia; the femur's weight
+// is cancelled, the shank's supine weight m_s g x_F acts on the femur at the shank's COM (a point
+// of T), the patella's weight acts along -x_F.
+ModelConfig passiveConfig() {
+  ModelConfig c = defaultModelConfig();
+  c.activity.kind = "passive_flexion";
+  c.activity.start_pose = "seated";
+  c.activity.start_flexion_deg = 20;
+  c.activity.end_flexion_deg = 90;
+  return c;
+}
+
+TEST(ExternalLoads, PassiveFlexionServoIsAStiffnessAndADamperOnTheFlexionError) {
+  test::SeatedKnee knee(passiveConfig());
+  const KneeModel& m = knee.model;
+  EXPECT_NEAR(m.flexion_servo_stiffness, 100 / units::kDeg, 1e-9);
+  Eigen::VectorXd y = knee.pose.y;
+  KneeData& d = knee.calcMotions(y);
+  const FlexionTarget target{d.knee.flexion + 2 * units::kDeg, 0.3, 0};
+  calcControl(m, 0.1, target, y.data(), d);
+  const double expected = m.flexion_servo_stiffness * 2 * units::kDeg +
+                          m.flexion_servo_damping * (0.3 - d.flexion_rate);
+  EXPECT_NEAR(d.control.flexion_servo_torque, expected, 1e-9 * std::abs(expected));
+  EXPECT_GT(expected, 100.0);
+  // the muscles at 2 % of their maxima, no controller states moving
+  const MusclesParams& mu = knee.config.muscles;
+  EXPECT_NEAR(d.control.drive.quadriceps_force,
+              0.02 * (mu.vm.max_force_N + mu.vl.max_force_N + mu.rf_vi.max_force_N), 1e-9);
+  EXPECT_NEAR(d.control.drive.vm_share, mu.vm.max_force_N / (mu.vm.max_force_N + mu.vl.max_force_N),
+              1e-12);
+  EXPECT_NEAR(m.hamstrings_force, 0.02 * mu.hamstrings.max_force_N, 1e-9);
+  EXPECT_EQ(d.control.integral_rate, 0.0);
+  EXPECT_EQ(d.control.vm_share_rate, 0.0);
+}
+
+TEST(ExternalLoads, PassiveFlexionLoadsAreTheSupineLegsThroughTheKnee) {
+  test::SeatedKnee knee(passiveConfig());
+  const KneeModel& m = knee.model;
+  EXPECT_EQ(m.upper_body_mass, 0.0);  // supine: no upper body on the hip
+  KneeData& d = knee.calcMotions();
+  d.control.flexion_servo_torque = 7.5;
+  calcExternalLoads(m, knee.calibration(), d);
+  const double g = units::kGravity;
+  const Vec3 xF = d.femur.X_WB.R * Vec3::UnitX(), zF = d.femur.X_WB.R * Vec3::UnitZ();
+  const Vec3 up(0, g, 0);
+  const Vec3 shank = m.shank_foot_mass * g * xF;
+  const Vec3 shankCom_W = d.tibia.X_WB * m.shank_com_T;
+  const Vec3 femurCom_W = d.femur.X_WB * m.femur.com_B;
+  const BodyWrench& onFemur = d.wrenchOf(BodyId::Femur);
+  EXPECT_LT((onFemur.force_W - m.femur.mass * up - shank).norm(), 1e-9);
+  const Vec3 torque = (femurCom_W - d.femur.X_WB.p).cross(m.femur.mass * up) +
+                      (shankCom_W - d.femur.X_WB.p).cross(shank) + 7.5 * zF;
+  EXPECT_LT((onFemur.torque_W - torque).norm(), 1e-9);
+  // the shank's COM: de Leva's shank (44.59 % of its length from the knee) and foot (at the ankle)
+  EXPECT_NEAR(m.shank_com_T.y(), (0.0433 * 0.4459 + 0.0137) / 0.057 * m.ankle_T.y(), 1e-12);
+  const BodyWrench& onPatella = d.wrenchOf(BodyId::Patella);
+  EXPECT_LT((onPatella.force_W - m.patella.mass * (up - g * xF)).norm(), 1e-12);
+  // the servo is a couple between femur and tibia; nothing else acts on the tibia here
+  EXPECT_LT((d.wrenchOf(BodyId::Tibia).torque_W + 7.5 * zF).norm(), 1e-12);
+  EXPECT_EQ(d.wrenchOf(BodyId::Tibia).force_W, Vec3::Zero());
+  EXPECT_EQ(d.hip_force_W, Vec3::Zero());
+  // the femur's weight cancelled: gravity in the state derivative plus this load is the shank's
+  EXPECT_LT((onFemur.force_W + m.femur.mass * Vec3(0, -g, 0) - shank).norm(), 1e-9);
+}
+
 }  // namespace
 }  // namespace tkasim
