@@ -15,9 +15,12 @@ mkdir -p "$work"
 "$repo/scripts/dm_report" --tkasim "$tkasim" -o "$work/dm_cr.h5" > "$work/dm_report.txt"
 "$repo/scripts/validation_report" --tkasim "$tkasim" -o "$work/design_responses.h5" \
   > "$work/validation_report.txt"
-cat "$work/dm_report.txt" "$work/validation_report.txt"
+"$repo/scripts/dm_report" --passive --tkasim "$tkasim" -o "$work/dm_passive_flexion.h5" \
+  > "$work/dm_passive_report.txt"
+cat "$work/dm_report.txt" "$work/validation_report.txt" "$work/dm_passive_report.txt"
 
-/usr/bin/python3 - "$work/dm_cr_report.csv" "$work/design_responses_report.csv" <<'PY'
+/usr/bin/python3 - "$work/dm_cr_report.csv" "$work/design_responses_report.csv" \
+  "$work/dm_passive_flexion_report.csv" <<'PY'
 import csv
 import sys
 
@@ -54,6 +57,19 @@ KNOWN = {
     "as_rotation_monotone": "the centred post pushes both condyles forward alike (+5.2, +5.3 mm)",
     "as_internal_rotation_gain_deg": "as above (0.14 deg)",
 }
+# DM's passive flexion against OpenSim-JAM's (scripts/dm_report --passive), at JAM's rate
+# (baseline) and 4x slower (c0000)
+for case in ("baseline", "c0000"):
+    PASS |= {f"passive_{case}_axial_rotation_change_40deg_deg",
+             f"passive_{case}_axial_rotation_change_90deg_deg"}
+    for side in ("medial", "lateral"):
+        for a in (40, 90):
+            KNOWN[f"passive_{case}_{side}_ap_change_{a}deg_mm"] = (
+                "no passive rollback: the hamstrings' constant 2 % of their maximum (56 N) pull the "
+                "femur forward against the PCL, where JAM's hamstring fibres are short in flexion "
+                "(about 0.5 of their optimal length: the 2 % activation gives a few N); with no "
+                "muscle force the medial condyle rolls back (-7.1 mm at 90 deg, JAM -8.4) and the "
+                "lateral leaves the plateau (engine/MODEL.md section 9)")
 failures = []
 seen = set()
 for path in sys.argv[1:]:
