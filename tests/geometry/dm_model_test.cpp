@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -110,6 +112,44 @@ TEST(DmModel, StartingPoseSeatsTheCondylesAndThePatella) {
   std::vector<double> ydot(static_cast<std::size_t>(pose.y.size()));
   ASSERT_TRUE(system.calcDerivative(activity.startTime(), pose.y.data(), ydot.data()));
   for (double v : ydot) ASSERT_TRUE(std::isfinite(v));
+}
+
+// studies/models/dm_cr_fibres.toml (scripts/build_dm_model --bundles fibres): dm_cr.toml's
+// geometry with every dm.osim fibre between two mapped bones its own bundle, at the fibre's
+// stiffness, each ligament's fibres as many as ligaments.csv lists.
+TEST(DmModel, FibreModelHasOneBundlePerFibreOfDmOsim) {
+  const ModelConfig grouped = loadModelFile(kModel);
+  const ModelConfig fibres =
+      loadModelFile(std::string(TKASIM_SOURCE_DIR) + "/studies/models/dm_cr_fibres.toml");
+  std::map<std::string, std::vector<double>> csv;  // ligament -> fibre stiffness [N]
+  std::ifstream in(std::string(TKASIM_SOURCE_DIR) + "/studies/models/dm_tka/ligaments.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) f.push_back(cell);
+    if (f[7] == "pelvis") continue;  // the iliotibial band, not between two mapped bones
+    std::string name = f[0];
+    while (!name.empty() && std::isdigit(static_cast<unsigned char>(name.back()))) name.pop_back();
+    if (name == "mPFL") name = "MPFL";
+    if (name == "lPFL") name = "LPFL";
+    csv[name].push_back(std::stod(f[1]));
+  }
+  ASSERT_EQ(csv.size(), 11u);
+  std::size_t total = 0;
+  for (const auto& [name, k] : csv) {
+    const LigamentParams& l = fibres.ligaments.at(name);
+    ASSERT_EQ(l.bundles.size(), k.size()) << name;
+    for (std::size_t i = 0; i < k.size(); ++i)
+      EXPECT_NEAR(l.bundles[i].stiffness_N, k[i], 0.05) << name;  // written to 0.1 N
+    EXPECT_EQ(l.reference_strain, grouped.ligaments.at(name).reference_strain) << name;
+    total += k.size();
+  }
+  EXPECT_EQ(total, 148u);  // dm.osim's 149 fibres but the iliotibial band
+  EXPECT_EQ(fibres.geometry.surfaces.size(), grouped.geometry.surfaces.size());
+  for (const auto& [name, s] : grouped.geometry.surfaces)
+    EXPECT_EQ(fibres.geometry.surfaces.at(name).coefficients_mm, s.coefficients_mm) << name;
 }
 
 // The committed model is what scripts/build_dm_model makes with this build's tkasim: same
