@@ -105,6 +105,12 @@ class ModelGenerator {
       a.start_flexion_deg = 90, a.end_flexion_deg = 5;
     }
     if (a.tibia_axial == "free") a.solver = "dynamic";
+    if (a.kind == "passive_flexion") {
+      if (!(a.end_flexion_deg > a.start_flexion_deg))
+        a.start_flexion_deg = 0, a.end_flexion_deg = 90;
+      a.solver = "dynamic";
+      a.start_pose = "seated";
+    }
     for (int n = uniform(0, 2); n > 0; --n) {
       ImportedSurface s;
       s.body = coin() ? "insert" : "femur";

@@ -27,6 +27,8 @@ TEST(ShippedStudiesTest, EveryStudyResolvesWithItsCaseCount) {
       {"trochlear_groove", 4, 4},
       {"demo", 5, 5},
       {"dm_cloud_density", 3, 3},
+      {"dm_passive_flexion", 2, 2},
+      {"dm_passive_flexion_fibres", 2, 2},
       {"design_responses", 6, 6},
       {"sensitivity_sobol", 640, 607},
       {"patients", 400, 400},
