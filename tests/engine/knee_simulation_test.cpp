@@ -9,15 +9,12 @@
 
 #include "engine/model/model_config.hpp"
 #include "engine/sim/initial_pose.hpp"
+#include "tests/support/run_series.hpp"
 
 namespace tkasim {
 namespace {
 
-const std::vector<double>& series(const RunResult& r, const std::string& name) {
-  const Channel* c = r.findChannel(name);
-  if (!c) throw std::runtime_error("no channel " + name);
-  return c->values;
-}
+using test::series;
 
 ModelConfig shortBend() {
   ModelConfig c = defaultModelConfig();

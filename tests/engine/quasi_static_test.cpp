@@ -14,15 +14,12 @@
 #include "engine/sim/output_channels.hpp"
 #include "engine/sim/quasi_static.hpp"
 #include "engine/statics/newton_solver.hpp"
+#include "tests/support/run_series.hpp"
 
 namespace tkasim {
 namespace {
 
-const std::vector<double>& series(const RunResult& r, const std::string& name) {
-  const Channel* c = r.findChannel(name);
-  if (!c) throw std::runtime_error("no channel " + name);
-  return c->values;
-}
+using test::series;
 
 ModelConfig quasiStatic(ModelConfig c) {
   c.activity.solver = "quasi_static";

@@ -20,17 +20,14 @@
 #include "engine/model/model_config.hpp"
 #include "engine/sim/simulate.hpp"
 #include "tests/engine/mesh_test_meshes.hpp"
+#include "tests/support/run_series.hpp"
 
 namespace tkasim {
 namespace {
 
 const std::string kSource = TKASIM_SOURCE_DIR;
 
-const std::vector<double>& series(const RunResult& r, const std::string& name) {
-  const Channel* c = r.findChannel(name);
-  if (!c) throw std::runtime_error("no channel " + name);
-  return c->values;
-}
+using test::series;
 
 // Samples of the activity (time >= 0) up to maximum flexion.
 struct Bend {
