@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <memory>
 
 #include "engine/common/units.hpp"
 #include "engine/sim/knee_measures.hpp"
@@ -13,6 +15,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr int kMaxHalvings = 4;         // a failed flexion step is retried in 2, 4, 8, 16 parts
 constexpr int kStartIterations = 1000;  // Newton iterations allowed at the start pose
+constexpr double kRelaxSeconds = 0.5;   // relaxation without a hold (activity.settle_s = 0)
+constexpr double kRelaxChunk = 0.05;    // [s] between checks of the wall-time limit
 
 struct Sample {
   double t, flexion;  // [s], [rad]
@@ -58,6 +62,35 @@ std::string formatDeg(double rad) {
 }
 
 }  // namespace
+
+bool relaxStartDynamically(KneeSystem& system, const ModelConfig& config, const InitialPose& seated,
+                           const std::function<bool()>& expired, Eigen::VectorXd& y,
+                           double& quadriceps_force, long& rhs_evaluations, std::string& message) {
+  const double t0 =
+      system.activity().startTime() < 0 ? system.activity().startTime() : -kRelaxSeconds;
+  std::unique_ptr<Integrator> integrator = makeIntegrator(
+      config.integrator.method, system, makeKneeIntegratorOptions(config.integrator));
+  y = seated.y;
+  integrator->reset(t0, y);
+  bool ok = true;
+  for (double t = t0; ok && t < 0;) {
+    t = std::min(0.0, t + kRelaxChunk);
+    const AdvanceResult r = integrator->advanceTo(t, y);
+    ok = r.ok;
+    if (!ok) message = "the dynamic relaxation of the start pose failed: " + r.message;
+    if (ok && expired()) {
+      ok = false;
+      message = "the wall-time limit was reached in the dynamic relaxation of the start pose";
+    }
+  }
+  rhs_evaluations = integrator->stats().rhs_evaluations;
+  if (!ok) return false;
+  Eigen::VectorXd ydot(y.size());
+  ++rhs_evaluations;
+  system.calcDerivative(0, y.data(), ydot.data());
+  quadriceps_force = system.data().control.drive.quadriceps_force;
+  return true;
+}
 
 NewtonResult solveStartEquilibrium(KneeEquilibrium& equilibrium, const KneeModel& model,
                                    const Activity& activity, double t, const InitialPose& seated,
@@ -148,6 +181,11 @@ RunResult solveQuasiStatic(const KneeModel& model, const ModelConfig& config,
     return false;
   };
 
+  auto expired = [&] {
+    return options.wall_time_limit_s > 0 &&
+           std::chrono::duration<double>(Clock::now() - wallStart).count() >
+               options.wall_time_limit_s;
+  };
   for (k = 0; k < samples.size(); ++k) {
     const Sample& s = samples[k];
     NewtonResult solved;
@@ -159,6 +197,28 @@ RunResult solveQuasiStatic(const KneeModel& model, const ModelConfig& config,
       newtonIterations += solved.iterations;
       jacobians += solved.jacobian_evaluations;
       ok = solved.converged;
+      Eigen::VectorXd y;
+      double quadricepsForce = 0;
+      long relaxEvaluations = 0;
+      std::string why;
+      if (!ok && relaxStartDynamically(system, config, pose, expired, y, quadricepsForce,
+                                       relaxEvaluations, why)) {
+        // Newton from the relaxed pose, with a fresh Jacobian
+        x = equilibrium.calcUnknowns(y, quadricepsForce);
+        NewtonSolver fromRelaxed(startOptions);
+        const NewtonResult again = fromRelaxed.solve(equilibrium, x);
+        solved.residual_evaluations += again.residual_evaluations;
+        evaluations += again.residual_evaluations;
+        newtonIterations += again.iterations;
+        jacobians += again.jacobian_evaluations;
+        solved.iterations += again.iterations;
+        solved.residual_norm = again.residual_norm;
+        solved.message = again.message;
+        ok = again.converged;
+      } else if (!ok && !why.empty()) {
+        solved.message += "; " + why;
+      }
+      evaluations += relaxEvaluations;
       if (ok) equilibrium.rebase(x);
       delta = Eigen::VectorXd::Zero(x.size());
     } else {

@@ -21,6 +21,9 @@
 // exceeds its cap, wall_time_limit; the samples before are kept.
 #pragma once
 
+#include <functional>
+#include <string>
+
 #include "engine/model/knee_model.hpp"
 #include "engine/model/model_config.hpp"
 #include "engine/sim/activity.hpp"
@@ -43,6 +46,23 @@ namespace tkasim {
 NewtonResult solveStartEquilibrium(KneeEquilibrium& equilibrium, const KneeModel& model,
                                    const Activity& activity, double t, const InitialPose& seated,
                                    const NewtonOptions& options, Eigen::VectorXd& x);
+
+// The dynamic relaxation of the start (the fallback of the quasi-static solver's first pose when
+// Newton from the seated pose stalls; dynamic relaxation in the sense of Day 1965, here with the
+// knee's own damped dynamics): the dynamic solver's hold at the start flexion from the seated
+// pose `seated`, over [activity.startTime(), 0] (the activity's settle_s) or, without a hold,
+// over [-0.5 s, 0], integrated as a dynamic run (system's model, config's integrator). Returns
+// false with `message` when the integration fails or `expired` (checked every 0.05 s of
+// simulated time) says the wall-time limit has passed. On success y is the state at t = 0 and
+// quadriceps_force the flexion controller's output there. rhs_evaluations: the integrator's.
+// Why: on the DM model (studies/models/dm_cr.toml) Newton from the seated pose stalls in a local
+// minimum of |R| at 18 N (a patella 2 mm low, 0.06 rad mis-flexed, quadriceps 139 N instead of
+// 245 N: the patella's flexion with the quadriceps force is the system's softest direction and
+// its sparse patellofemoral contact (10 points) makes it piecewise linear); from the relaxed state
+// Newton converges in a few iterations.
+bool relaxStartDynamically(KneeSystem& system, const ModelConfig& config, const InitialPose& seated,
+                           const std::function<bool()>& expired, Eigen::VectorXd& y,
+                           double& quadriceps_force, long& rhs_evaluations, std::string& message);
 
 // Solves config's activity on `model` (built from config) quasi-statically (simulate() calls it
 // for activity.solver = "quasi_static"; config.activity.solver is not read). The wall time

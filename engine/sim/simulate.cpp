@@ -46,29 +46,6 @@ class DeadlineSystem : public OdeSystem {
   long calls_ = 0;
 };
 
-// Absolute tolerances per state: positions and velocities as given; angles (quaternion
-// components, rad) and angular velocities take the same numbers per metre; the controller's
-// force integral 1 N per mm of position tolerance.
-Eigen::VectorXd absoluteTolerances(const IntegratorParams& p) {
-  const double pos = p.abs_tol_mm * units::kMm, vel = p.abs_tol_velocity_mm_s * units::kMm;
-  Eigen::VectorXd tol(kStateSize);
-  for (int body : {kFemurState, kPatellaState}) {
-    tol.segment<3>(body).setConstant(pos);
-    tol.segment<4>(body + 3).setConstant(pos);
-    tol.segment<3>(body + 7).setConstant(vel);
-    tol.segment<3>(body + 10).setConstant(vel);
-  }
-  tol(kInsertState) = pos;
-  tol(kInsertState + 1) = vel;
-  tol(kTibiaAxialState) = pos;
-  tol(kTibiaAxialState + 1) = vel;
-  tol(kControlState) = 1e3 * pos;  // N
-  tol(kControlState + 1) = vel;    // rad/s
-  tol(kControlState + 2) = pos;
-  tol(kControlState + 3) = pos;  // m
-  return tol;
-}
-
 // Why the run cannot go on after this evaluation, or empty.
 std::pair<RunStatus, std::string> checkEvaluation(const KneeModel& m, const KneeData& s,
                                                   const KneeMeasures& measures) {
@@ -92,7 +69,40 @@ std::pair<RunStatus, std::string> checkEvaluation(const KneeModel& m, const Knee
   return {RunStatus::Completed, {}};
 }
 
+// Absolute tolerances per state: positions and velocities as given; angles (quaternion
+// components, rad) and angular velocities take the same numbers per metre; the controller's
+// force integral 1 N per mm of position tolerance.
+Eigen::VectorXd calcAbsoluteTolerances(const IntegratorParams& p) {
+  const double pos = p.abs_tol_mm * units::kMm, vel = p.abs_tol_velocity_mm_s * units::kMm;
+  Eigen::VectorXd tol(kStateSize);
+  for (int body : {kFemurState, kPatellaState}) {
+    tol.segment<3>(body).setConstant(pos);
+    tol.segment<4>(body + 3).setConstant(pos);
+    tol.segment<3>(body + 7).setConstant(vel);
+    tol.segment<3>(body + 10).setConstant(vel);
+  }
+  tol(kInsertState) = pos;
+  tol(kInsertState + 1) = vel;
+  tol(kTibiaAxialState) = pos;
+  tol(kTibiaAxialState + 1) = vel;
+  tol(kControlState) = 1e3 * pos;  // N
+  tol(kControlState + 1) = vel;    // rad/s
+  tol(kControlState + 2) = pos;
+  tol(kControlState + 3) = pos;  // m
+  return tol;
+}
+
 }  // namespace
+
+IntegratorOptions makeKneeIntegratorOptions(const IntegratorParams& p) {
+  IntegratorOptions opts;
+  opts.rel_tol = p.rel_tol;
+  opts.abs_tol_per_state = calcAbsoluteTolerances(p);
+  opts.max_step = p.max_step_s;
+  opts.initial_step = 1e-5;
+  opts.max_order = p.max_order;
+  return opts;
+}
 
 RunResult simulate(const ModelConfig& config, const RunOptions& options) {
   const auto wallStart = Clock::now();
@@ -134,12 +144,7 @@ RunResult simulate(const ModelConfig& config, const RunOptions& options) {
     maxHoldSteps = kMaxHoldSteps + static_cast<long>((0 - t0) / config.integrator.max_step_s);
   }
 
-  IntegratorOptions opts;
-  opts.rel_tol = config.integrator.rel_tol;
-  opts.abs_tol_per_state = absoluteTolerances(config.integrator);
-  opts.max_step = config.integrator.max_step_s;
-  opts.initial_step = 1e-5;
-  opts.max_order = config.integrator.max_order;
+  const IntegratorOptions opts = makeKneeIntegratorOptions(config.integrator);
   DeadlineSystem limited(system, wallStart, options.wall_time_limit_s);
   std::unique_ptr<Integrator> integrator = makeIntegrator(config.integrator.method, limited, opts);
   integrator->reset(t0, y);

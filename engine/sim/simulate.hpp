@@ -5,6 +5,7 @@
 // samples computed so far are kept. Deterministic: the same model gives bit-identical results.
 #pragma once
 
+#include "engine/dynamics/integrator.hpp"
 #include "engine/model/model_config.hpp"
 #include "engine/sim/run_result.hpp"
 
@@ -15,5 +16,11 @@ struct RunOptions {
 };
 
 RunResult simulate(const ModelConfig& config, const RunOptions& options = {});
+
+// The integrator's options of a dynamic run of the knee (the model's integrator section; the
+// absolute tolerances per state: positions and velocities as given, angles and angular
+// velocities the same numbers per metre, the controller's force integral 1 N per mm of position
+// tolerance). Also the quasi-static solver's dynamic relaxation (quasi_static.hpp).
+IntegratorOptions makeKneeIntegratorOptions(const IntegratorParams& params);
 
 }  // namespace tkasim

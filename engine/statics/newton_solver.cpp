@@ -95,6 +95,9 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
   bool needFresh = !has_jacobian_ || !options_.reuse_jacobian;
   double radius = 1;  // the trust region: radius * calcStepLimit(i) per unknown
   int updates = 0;    // Broyden updates of the kept Jacobian in this solve since it was fresh
+  // The kept Jacobian was computed at this x (not Broyden-updated since): recomputing it after a
+  // rejected step would give the same matrix.
+  bool fresh = false;
   while (true) {
     out.residual_norm = r.cwiseAbs().maxCoeff();
     if (out.residual_norm <= options_.tolerance) {
@@ -105,8 +108,7 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
       out.message = "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
       return out;
     }
-    bool fresh = false;
-    if (needFresh) {
+    if (needFresh && !fresh) {
       const auto start = Clock::now();
       const bool ok = system.calcJacobian(x, r, jacobian_);
       jacobian_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
@@ -118,9 +120,9 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
         return out;
       }
       has_jacobian_ = fresh = true;
-      needFresh = false;
       updates = 0;
     }
+    needFresh = false;
     bool bounded = false;
     if (!calcBoundedStep(system, r, radius, d, bounded)) {
       if (!fresh) {
@@ -164,6 +166,7 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
     }
     x = xTrial;
     r = rTrial;
+    fresh = false;
   }
 }
 

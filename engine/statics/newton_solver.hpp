@@ -15,7 +15,8 @@
 // a solve and into the next one, and corrected by Broyden's rank-one update after each step,
 //   J <- J + (dR - J dx) (W dx)^T / (dx^T W dx),   W = diag(1 / h_i^2)
 // (h_i: the unknowns' finite-difference steps, making the update independent of their units),
-// and recomputed when a step was rejected or the linear solve was singular, and after a step
+// and recomputed when a step was rejected or the linear solve was singular (unless it was
+// computed at this iterate: a rejection then only shrinks the region), and after a step
 // that reduced f by less than a factor 16 (|R| by 4; refresh_on_slow_progress) or else after 8
 // updates within a solve. Without reuse it is recomputed at every iterate (plain Newton).
 // The slow-progress rule is the more robust alone (it reaches 1e-6 N along a continuation

@@ -21,6 +21,8 @@ namespace {
 
 using test::series;
 
+const std::string kSourceDir = TKASIM_SOURCE_DIR;
+
 ModelConfig quasiStatic(ModelConfig c) {
   c.activity.solver = "quasi_static";
   return c;
@@ -145,6 +147,21 @@ TEST(QuasiStatic, ABendThatCannotBeBalancedEndsNotConvergedWithItsFlexion) {
   EXPECT_EQ(run.sampleCount(), 0u);
   EXPECT_NE(run.message.find("flexion"), std::string::npos) << run.message;
   EXPECT_NE(run.message.find("residual"), std::string::npos) << run.message;
+}
+
+TEST(QuasiStatic, DmStartPoseIsBalancedAfterTheDynamicRelaxation) {
+  // On DM, Newton from the seated pose stalls at 18 N in a false minimum of |R| (quasi_static.hpp,
+  // relaxStartDynamically); the dynamic relaxation of the hold puts it in the equilibrium's basin.
+  ModelConfig config = quasiStatic(loadModelFile(kSourceDir + "/studies/models/dm_cr.toml"));
+  config.activity.end_flexion_deg = 15;
+  const RunResult run = simulate(config);
+  ASSERT_EQ(run.status, RunStatus::Completed) << run.message;
+  ASSERT_EQ(run.sampleCount(), 11u);  // 5 to 15 deg
+  for (double r : series(run, "equilibrium_residual"))
+    EXPECT_LE(r, config.activity.quasi_static_tolerance_N);
+  // The relaxation's equilibrium, not the stalled one (139 N): the quadriceps hold the flexion
+  // moment of half the body weight at 5 deg with about 245 N.
+  EXPECT_GT(series(run, "quadriceps_force").front(), 200);
 }
 
 TEST(QuasiStatic, BadInputIsRejectedNotThrown) {
