@@ -5,6 +5,7 @@
 // for any friction coefficient); statuses (not converged, input rejected) instead of crashes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/common/units.hpp"
@@ -162,6 +163,60 @@ TEST(QuasiStatic, DmStartPoseIsBalancedAfterTheDynamicRelaxation) {
   // The relaxation's equilibrium, not the stalled one (139 N): the quadriceps hold the flexion
   // moment of half the body weight at 5 deg with about 245 N.
   EXPECT_GT(series(run, "quadriceps_force").front(), 200);
+}
+
+// The value of a dynamic run's channel at `flexion`, interpolated at its first crossing in the
+// activity (t >= 0).
+double valueAtFlexion(const RunResult& run, const std::string& name, double flexion) {
+  const auto& t = series(run, "time");
+  const auto& f = series(run, "flexion");
+  const auto& v = series(run, name);
+  for (std::size_t j = 1; j < f.size(); ++j)
+    if (t[j - 1] >= 0 && f[j - 1] <= flexion && f[j] >= flexion) {
+      const double w = (flexion - f[j - 1]) / (f[j] - f[j - 1]);
+      return v[j - 1] * (1 - w) + v[j] * w;
+    }
+  throw std::runtime_error("the dynamic run never reaches " + std::to_string(flexion) + " deg");
+}
+
+TEST(QuasiStatic, DmAgreesWithASlowDynamicBendOfTheSamePhysics) {
+  // Bands (issue 13, stated before the comparison): condyle AP 0.5 mm, rotations 0.5 deg, TF and
+  // PF forces 5 % of their peak, over 10-70 deg (the DM quasi-static bend stops not_converged at
+  // 74 deg). The dynamic bend is 30 s long and has the quasi-static solver's physics: friction
+  // off (zero at rest) and the VM share held at its initial value (the VM/VL drift controller has
+  // no static counterpart, quasi_static.hpp). With them on (friction 0.04, the drift to a share
+  // of 0.22) the figures are: medial AP 0.50 mm, patellar spin 5.1 deg.
+  const ModelConfig dm = loadModelFile(kSourceDir + "/studies/models/dm_cr.toml");
+  ModelConfig dynamic = dm;
+  dynamic.activity.end_flexion_deg = 70;
+  dynamic.activity.duration_s = 30;
+  dynamic.output.sample_rate_Hz = 20;
+  dynamic.controller.vm_share_gain_per_mm_s = 0;
+  for (auto& [name, pair] : dynamic.contact) pair.friction = 0;
+  ModelConfig statics = quasiStatic(dm);
+  statics.activity.end_flexion_deg = 70;
+  const RunResult d = simulate(dynamic), q = simulate(statics);
+  ASSERT_EQ(d.status, RunStatus::Completed) << d.message;
+  ASSERT_EQ(q.status, RunStatus::Completed) << q.message;
+  const auto& flexion = series(q, "flexion");
+  struct Band {
+    const char* name;
+    double absolute, relative;  // mm or deg; fraction of the dynamic peak
+  };
+  for (const Band& band :
+       {Band{"medial_ap", 0.5, 0}, Band{"lateral_ap", 0.5, 0}, Band{"axial_rotation", 0.5, 0},
+        Band{"varus_valgus", 0.5, 0}, Band{"force_tf_total", 0, 0.05}, Band{"force_pf", 0, 0.05}}) {
+    double peak = 0;
+    for (double f : flexion)
+      if (f >= 10) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
+    const double tolerance = band.absolute + band.relative * peak;
+    const auto& value = series(q, band.name);
+    for (std::size_t k = 0; k < flexion.size(); ++k) {
+      if (flexion[k] < 10) continue;
+      EXPECT_NEAR(value[k], valueAtFlexion(d, band.name, flexion[k]), tolerance)
+          << band.name << " at " << flexion[k] << " deg";
+    }
+  }
 }
 
 TEST(QuasiStatic, BadInputIsRejectedNotThrown) {
