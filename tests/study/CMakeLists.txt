@@ -17,3 +17,4 @@ add_dependencies(tkasim_cli_test tkasim)
 # [sampling] and [[output]]: reading, expansion, resolution, and whole studies with stand-ins
 tkasim_add_test(sampled_study_test SOURCES sampled_study_test.cpp LIBS tkasim_study)
 tkasim_add_test(case_figures_test SOURCES case_figures_test.cpp LIBS tkasim_study)
+tkasim_add_test(quasi_static_studies_test SOURCES quasi_static_studies_test.cpp LIBS tkasim_study)
