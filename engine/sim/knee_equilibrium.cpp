@@ -27,7 +27,7 @@ Eigen::Matrix<double, 6, 1> calcRestResidual(const RigidBodyInertia& body, const
 }  // namespace
 
 KneeEquilibrium::KneeEquilibrium(const KneeModel& model, const KneeCalibration& calibration)
-    : model_(model), calibration_(calibration), data_(model) {}
+    : model_(model), calibration_(calibration), data_(model), muscleData_(model) {}
 
 void KneeEquilibrium::setFlexion(double t, double flexion, const BodyMotion& tibia) {
   t_ = t;
@@ -104,6 +104,29 @@ Eigen::VectorXd KneeEquilibrium::calcUnknowns(const Eigen::VectorXd& y, double q
 void KneeEquilibrium::rebase(Eigen::VectorXd& x) {
   R_FP_ref_ = calcRotation(x.segment<3>(8)) * R_FP_ref_;
   x.segment<3>(8).setZero();
+}
+
+bool KneeEquilibrium::calcJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
+                                   Eigen::MatrixXd& jacobian) {
+  const int n = size(), q = quadricepsIndex();
+  jacobian.resize(n, n);
+  for (int i = 0; i < n; ++i)
+    if (i != q && !calcFiniteDifferenceColumn(*this, x, residual, i, jacobian)) return false;
+  // the muscle stage's part of R at F_q + h and at F_q (the hamstrings' constant force cancels)
+  const double h = calcStepSize(q);
+  const Eigen::VectorXd y = calcState(x);
+  Eigen::Matrix<double, 12, 1> part[2];
+  for (int k = 0; k < 2; ++k) {
+    calcBodyMotions(model_, t_, tibia_, y.data(), muscleData_);  // clears the wrenches
+    calcMuscleForces(model_, {x(q) + k * h, vm_share_}, muscleData_);
+    part[k].head<6>() =
+        calcRestResidual(model_.femur, muscleData_.femur.X_WB, muscleData_.wrenchOf(BodyId::Femur));
+    part[k].tail<6>() = calcRestResidual(model_.patella, muscleData_.patella.X_WB,
+                                         muscleData_.wrenchOf(BodyId::Patella));
+  }
+  jacobian.col(q).setZero();  // the insert's pivot torque (mobile bearing) does not see muscles
+  jacobian.col(q).head<12>() = (part[1] - part[0]) / h;
+  return jacobian.allFinite();
 }
 
 bool KneeEquilibrium::calcResidual(const Eigen::VectorXd& x, Eigen::VectorXd& r) {

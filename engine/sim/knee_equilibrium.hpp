@@ -46,6 +46,13 @@ class KneeEquilibrium : public EquilibriumSystem {
   // The quadriceps force stays at or above 1 N: a slack muscle applies nothing (muscle.hpp),
   // and the residual would not depend on it.
   double calcLowerBound(int i) const override;
+  // Forward differences (equilibrium_system.hpp) but for the quadriceps force's column: the
+  // residual depends on it through the muscle stage alone (contact, ligaments and the external
+  // loads do not see the drive), so that column is the muscle stage's wrenches at F_q + h and F_q
+  // differenced (the same column as a full evaluation, at the cost of two muscle stages instead
+  // of every stage).
+  bool calcJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
+                    Eigen::MatrixXd& jacobian) override;
 
   // The unknowns of the state y (knee_state.hpp) with the quadriceps force, at the current
   // flexion (R_FP,ref becomes the patella's orientation in F, w = 0).
@@ -70,6 +77,7 @@ class KneeEquilibrium : public EquilibriumSystem {
   const KneeModel& model_;
   const KneeCalibration& calibration_;
   KneeData data_;
+  KneeData muscleData_;  // the quadriceps column's muscle-stage evaluations
   double t_ = 0, flexion_ = 0;
   BodyMotion tibia_;
   Mat3 R_FP_ref_ = Mat3::Identity();

@@ -35,5 +35,8 @@ class EquilibriumSystem {
 // Forward-difference Jacobian of `system` at x (residual = R(x)): n more residual evaluations.
 bool calcFiniteDifferenceJacobian(EquilibriumSystem& system, const Eigen::VectorXd& x,
                                   const Eigen::VectorXd& residual, Eigen::MatrixXd& jacobian);
+// Its column i alone, into jacobian.col(i) (jacobian n x n): one residual evaluation.
+bool calcFiniteDifferenceColumn(EquilibriumSystem& system, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& residual, int i, Eigen::MatrixXd& jacobian);
 
 }  // namespace tkasim

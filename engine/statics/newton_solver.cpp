@@ -30,19 +30,22 @@ bool EquilibriumSystem::calcJacobian(const Eigen::VectorXd& x, const Eigen::Vect
   return calcFiniteDifferenceJacobian(*this, x, residual, jacobian);
 }
 
+bool calcFiniteDifferenceColumn(EquilibriumSystem& system, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& residual, int i, Eigen::MatrixXd& jacobian) {
+  const double h = system.calcStepSize(i);
+  Eigen::VectorXd xi = x, ri(system.size());
+  xi(i) = x(i) + h;
+  if (!system.calcResidual(xi, ri) || !ri.allFinite()) return false;
+  jacobian.col(i) = (ri - residual) / h;
+  return true;
+}
+
 bool calcFiniteDifferenceJacobian(EquilibriumSystem& system, const Eigen::VectorXd& x,
                                   const Eigen::VectorXd& residual, Eigen::MatrixXd& jacobian) {
   const int n = system.size();
   jacobian.resize(n, n);
-  Eigen::VectorXd xi = x, ri(n);
-  for (int i = 0; i < n; ++i) {
-    const double h = system.calcStepSize(i);
-    xi(i) = x(i) + h;
-    const bool ok = system.calcResidual(xi, ri);
-    xi(i) = x(i);
-    if (!ok || !ri.allFinite()) return false;
-    jacobian.col(i) = (ri - residual) / h;
-  }
+  for (int i = 0; i < n; ++i)
+    if (!calcFiniteDifferenceColumn(system, x, residual, i, jacobian)) return false;
   return true;
 }
 
