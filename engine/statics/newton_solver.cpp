@@ -30,19 +30,22 @@ bool EquilibriumSystem::calcJacobian(const Eigen::VectorXd& x, const Eigen::Vect
   return calcFiniteDifferenceJacobian(*this, x, residual, jacobian);
 }
 
+bool calcFiniteDifferenceColumn(EquilibriumSystem& system, const Eigen::VectorXd& x,
+                                const Eigen::VectorXd& residual, int i, Eigen::MatrixXd& jacobian) {
+  const double h = system.calcStepSize(i);
+  Eigen::VectorXd xi = x, ri(system.size());
+  xi(i) = x(i) + h;
+  if (!system.calcResidual(xi, ri) || !ri.allFinite()) return false;
+  jacobian.col(i) = (ri - residual) / h;
+  return true;
+}
+
 bool calcFiniteDifferenceJacobian(EquilibriumSystem& system, const Eigen::VectorXd& x,
                                   const Eigen::VectorXd& residual, Eigen::MatrixXd& jacobian) {
   const int n = system.size();
   jacobian.resize(n, n);
-  Eigen::VectorXd xi = x, ri(n);
-  for (int i = 0; i < n; ++i) {
-    const double h = system.calcStepSize(i);
-    xi(i) = x(i) + h;
-    const bool ok = system.calcResidual(xi, ri);
-    xi(i) = x(i);
-    if (!ok || !ri.allFinite()) return false;
-    jacobian.col(i) = (ri - residual) / h;
-  }
+  for (int i = 0; i < n; ++i)
+    if (!calcFiniteDifferenceColumn(system, x, residual, i, jacobian)) return false;
   return true;
 }
 
@@ -95,6 +98,9 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
   bool needFresh = !has_jacobian_ || !options_.reuse_jacobian;
   double radius = 1;  // the trust region: radius * calcStepLimit(i) per unknown
   int updates = 0;    // Broyden updates of the kept Jacobian in this solve since it was fresh
+  // The kept Jacobian was computed at this x (not Broyden-updated since): recomputing it after a
+  // rejected step would give the same matrix.
+  bool fresh = false;
   while (true) {
     out.residual_norm = r.cwiseAbs().maxCoeff();
     if (out.residual_norm <= options_.tolerance) {
@@ -105,8 +111,7 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
       out.message = "no convergence in " + std::to_string(options_.max_iterations) + " iterations";
       return out;
     }
-    bool fresh = false;
-    if (needFresh) {
+    if (needFresh && !fresh) {
       const auto start = Clock::now();
       const bool ok = system.calcJacobian(x, r, jacobian_);
       jacobian_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
@@ -118,9 +123,9 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
         return out;
       }
       has_jacobian_ = fresh = true;
-      needFresh = false;
       updates = 0;
     }
+    needFresh = false;
     bool bounded = false;
     if (!calcBoundedStep(system, r, radius, d, bounded)) {
       if (!fresh) {
@@ -164,6 +169,7 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
     }
     x = xTrial;
     r = rTrial;
+    fresh = false;
   }
 }
 
