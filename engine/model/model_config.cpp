@@ -213,10 +213,6 @@ void validateModelConfig(const ModelConfig& m, const std::string& file) {
       {a.end_flexion_deg > a.start_flexion_deg,
        {"activity.end_flexion_deg", "a passive flexion needs end_flexion_deg > start_flexion_deg" +
                                         flexions("0 and 90, OpenSim-JAM's passive flexion")}},
-      {a.solver == "dynamic",
-       {"activity.solver",
-        "a passive flexion needs the dynamic solver: its flexion servo is not an unknown of the "
-        "quasi-static one"}},
       {a.start_pose == "seated",
        {"activity.start_pose",
         "a passive flexion starts seated and settles in the hold (start_pose = \"seated\", as "

@@ -37,23 +37,23 @@ void KneeEquilibrium::setFlexion(double t, double flexion, const BodyMotion& tib
 }
 
 int KneeEquilibrium::size() const {
-  return quadricepsIndex() + 1;
+  return driveIndex() + 1;
 }
 
 double KneeEquilibrium::calcStepSize(int i) const {
-  if (i == quadricepsIndex()) return 1e-2;      // N
-  if (i < 3 || (i >= 5 && i < 8)) return 1e-7;  // m
-  return 1e-6;                                  // rad
+  if (i == driveIndex()) return model_.passive_flexion ? 1e-4 : 1e-2;  // N m, N
+  if (i < 3 || (i >= 5 && i < 8)) return 1e-7;                         // m
+  return 1e-6;                                                         // rad
 }
 
 double KneeEquilibrium::calcStepLimit(int i) const {
-  if (i == quadricepsIndex()) return 500;       // N
-  if (i < 3 || (i >= 5 && i < 8)) return 1e-3;  // m
-  return 0.02;                                  // rad
+  if (i == driveIndex()) return model_.passive_flexion ? 5 : 500;  // N m, N
+  if (i < 3 || (i >= 5 && i < 8)) return 1e-3;                     // m
+  return 0.02;                                                     // rad
 }
 
 double KneeEquilibrium::calcLowerBound(int i) const {
-  return i == quadricepsIndex() ? 1.0 : -INFINITY;
+  return i == driveIndex() && !model_.passive_flexion ? 1.0 : -INFINITY;
 }
 
 Eigen::VectorXd KneeEquilibrium::calcState(const Eigen::VectorXd& x) const {
@@ -82,10 +82,19 @@ Eigen::VectorXd KneeEquilibrium::calcDynamicState(const Eigen::VectorXd& x) cons
 }
 
 MuscleDrive KneeEquilibrium::calcDrive(const Eigen::VectorXd& x) const {
-  return {x(quadricepsIndex()), vm_share_};
+  if (model_.passive_flexion) return {model_.passive_quadriceps_force, model_.passive_vm_share};
+  return {x(driveIndex()), vm_share_};
 }
 
-Eigen::VectorXd KneeEquilibrium::calcUnknowns(const Eigen::VectorXd& y, double quadriceps_force) {
+double KneeEquilibrium::calcDriveOf(const KneeControl& control) const {
+  return model_.passive_flexion ? control.flexion_servo_torque : control.drive.quadriceps_force;
+}
+
+double KneeEquilibrium::calcSeatedDrive(const Eigen::VectorXd& y) const {
+  return model_.passive_flexion ? 0.0 : y(kControlState);
+}
+
+Eigen::VectorXd KneeEquilibrium::calcUnknowns(const Eigen::VectorXd& y, double drive) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(size());
   const Pose X_WF = calcFemurMotion(model_, y.data()).X_WB;
   const Pose X_TF = tibia_.X_WB.inverse() * X_WF;
@@ -97,7 +106,7 @@ Eigen::VectorXd KneeEquilibrium::calcUnknowns(const Eigen::VectorXd& y, double q
   x.segment<3>(5) = X_FP.p;
   R_FP_ref_ = X_FP.R;
   if (model_.mobile_bearing) x(11) = y(kInsertState);
-  x(quadricepsIndex()) = quadriceps_force;
+  x(driveIndex()) = drive;
   return x;
 }
 
@@ -108,10 +117,13 @@ void KneeEquilibrium::rebase(Eigen::VectorXd& x) {
 
 bool KneeEquilibrium::calcJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
                                    Eigen::MatrixXd& jacobian) {
-  const int n = size(), q = quadricepsIndex();
+  const int n = size(), q = driveIndex();
   jacobian.resize(n, n);
   for (int i = 0; i < n; ++i)
-    if (i != q && !calcFiniteDifferenceColumn(*this, x, residual, i, jacobian)) return false;
+    if ((i != q || model_.passive_flexion) &&
+        !calcFiniteDifferenceColumn(*this, x, residual, i, jacobian))
+      return false;
+  if (model_.passive_flexion) return jacobian.allFinite();  // the servo's column is differenced
   // the muscle stage's part of R at F_q + h and at F_q (the hamstrings' constant force cancels)
   const double h = calcStepSize(q);
   const Eigen::VectorXd y = calcState(x);
@@ -137,7 +149,8 @@ bool KneeEquilibrium::calcResidual(const Eigen::VectorXd& x, Eigen::VectorXd& r)
   control = KneeControl{};
   control.target = {flexion_, 0, 0};
   control.drive = drive;
-  control.saturated = drive.quadriceps_force >= model_.quad_max_force;
+  control.saturated = !model_.passive_flexion && drive.quadriceps_force >= model_.quad_max_force;
+  if (model_.passive_flexion) control.flexion_servo_torque = x(driveIndex());
   calcKneeLoads(model_, calibration_, drive, data_);
   r.resize(size());
   r.segment<6>(0) = calcRestResidual(model_.femur, data_.femur.X_WB, data_.wrenchOf(BodyId::Femur));

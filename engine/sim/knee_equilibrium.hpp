@@ -12,8 +12,10 @@
 //   [5..7]  p_FP, patella origin in the femur frame [m]
 //   [8..10] rotation vector w of the patella: R_FP = exp([w]x) R_FP,ref [rad]
 //   [11]    insert rotation about the pivot axis [rad] (mobile bearing only)
-//   last    quadriceps force F_q >= 1 N, balancing the flexion moment (the dynamic solver's
-//           flexion controller's job); the VM share of VM + VL is given (setVmShare)
+//   last    the flexion drive d, balancing the flexion moment: the quadriceps force F_q >= 1 N
+//           (the dynamic solver's flexion controller's job; the VM share of VM + VL is given,
+//           setVmShare), or in a passive flexion (engine/MODEL.md section 7b) the flexion servo's
+//           torque tau_s [N m] on the femur about its ML axis, the muscles at their passive force
 // Residuals R (all in N, so that max |R_i| is one measure), L = 50 mm:
 //   femur:   F + m_F g (3), tau_cm / L (3);   patella: the same (6);   insert: a . tau_pivot / L
 // Friction: off. Every body is at rest, so the regularised Coulomb friction of the contact law
@@ -44,7 +46,7 @@ class KneeEquilibrium : public EquilibriumSystem {
   double calcStepSize(int i) const override;
   double calcStepLimit(int i) const override;
   // The quadriceps force stays at or above 1 N: a slack muscle applies nothing (muscle.hpp),
-  // and the residual would not depend on it.
+  // and the residual would not depend on it (the servo torque has no bound).
   double calcLowerBound(int i) const override;
   // Forward differences (equilibrium_system.hpp) but for the quadriceps force's column: the
   // residual depends on it through the muscle stage alone (contact, ligaments and the external
@@ -54,9 +56,13 @@ class KneeEquilibrium : public EquilibriumSystem {
   bool calcJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
                     Eigen::MatrixXd& jacobian) override;
 
-  // The unknowns of the state y (knee_state.hpp) with the quadriceps force, at the current
+  // The unknowns of the state y (knee_state.hpp) with the flexion drive d, at the current
   // flexion (R_FP,ref becomes the patella's orientation in F, w = 0).
-  Eigen::VectorXd calcUnknowns(const Eigen::VectorXd& y, double quadriceps_force);
+  Eigen::VectorXd calcUnknowns(const Eigen::VectorXd& y, double drive);
+  // The flexion drive of an evaluation's controls (the quadriceps force, or the servo torque).
+  double calcDriveOf(const KneeControl& control) const;
+  // The flexion drive of a seated initial pose: its quadriceps force, or no servo torque.
+  double calcSeatedDrive(const Eigen::VectorXd& y) const;
   // Makes the patella's current rotation its reference (w = 0 in x), keeping the pose.
   void rebase(Eigen::VectorXd& x);
   const Mat3& getPatellaReference() const { return R_FP_ref_; }
@@ -69,7 +75,7 @@ class KneeEquilibrium : public EquilibriumSystem {
   // the patellar dome centre in F where x puts it (so that the VM/VL share starts without drift).
   Eigen::VectorXd calcDynamicState(const Eigen::VectorXd& x) const;
   MuscleDrive calcDrive(const Eigen::VectorXd& x) const;
-  int quadricepsIndex() const { return model_.mobile_bearing ? 12 : 11; }
+  int driveIndex() const { return model_.mobile_bearing ? 12 : 11; }
   // data() holds the last evaluation (for the outputs).
   const KneeData& data() const { return data_; }
 

@@ -65,7 +65,7 @@ std::string formatDeg(double rad) {
 
 bool relaxStartDynamically(KneeSystem& system, const ModelConfig& config, const InitialPose& seated,
                            const std::function<bool()>& expired, Eigen::VectorXd& y,
-                           double& quadriceps_force, long& rhs_evaluations, std::string& message) {
+                           long& rhs_evaluations, std::string& message) {
   const double t0 =
       system.activity().startTime() < 0 ? system.activity().startTime() : -kRelaxSeconds;
   std::unique_ptr<Integrator> integrator = makeIntegrator(
@@ -88,7 +88,6 @@ bool relaxStartDynamically(KneeSystem& system, const ModelConfig& config, const 
   Eigen::VectorXd ydot(y.size());
   ++rhs_evaluations;
   system.calcDerivative(0, y.data(), ydot.data());
-  quadriceps_force = system.data().control.drive.quadriceps_force;
   return true;
 }
 
@@ -98,7 +97,7 @@ NewtonResult solveStartEquilibrium(KneeEquilibrium& equilibrium, const KneeModel
   NewtonSolver newton(options);
   equilibrium.setVmShare(model.vm_share_initial);
   equilibrium.setFlexion(t, activity.calcTarget(t).angle, activity.calcTibiaMotion(t));
-  x = equilibrium.calcUnknowns(seated.y, seated.y(kControlState));
+  x = equilibrium.calcUnknowns(seated.y, equilibrium.calcSeatedDrive(seated.y));
   return newton.solve(equilibrium, x);
 }
 
@@ -198,13 +197,11 @@ RunResult solveQuasiStatic(const KneeModel& model, const ModelConfig& config,
       jacobians += solved.jacobian_evaluations;
       ok = solved.converged;
       Eigen::VectorXd y;
-      double quadricepsForce = 0;
       long relaxEvaluations = 0;
       std::string why;
-      if (!ok && relaxStartDynamically(system, config, pose, expired, y, quadricepsForce,
-                                       relaxEvaluations, why)) {
+      if (!ok && relaxStartDynamically(system, config, pose, expired, y, relaxEvaluations, why)) {
         // Newton from the relaxed pose, with a fresh Jacobian
-        x = equilibrium.calcUnknowns(y, quadricepsForce);
+        x = equilibrium.calcUnknowns(y, equilibrium.calcDriveOf(system.data().control));
         NewtonSolver fromRelaxed(startOptions);
         const NewtonResult again = fromRelaxed.solve(equilibrium, x);
         solved.residual_evaluations += again.residual_evaluations;

@@ -54,7 +54,8 @@ NewtonResult solveStartEquilibrium(KneeEquilibrium& equilibrium, const KneeModel
 // over [-0.5 s, 0], integrated as a dynamic run (system's model, config's integrator). Returns
 // false with `message` when the integration fails or `expired` (checked every 0.05 s of
 // simulated time) says the wall-time limit has passed. On success y is the state at t = 0 and
-// quadriceps_force the flexion controller's output there. rhs_evaluations: the integrator's.
+// system.data() its evaluation (the flexion drive there: KneeEquilibrium::calcDriveOf).
+// rhs_evaluations: the integrator's.
 // Why: on the DM model (studies/models/dm_cr.toml) Newton from the seated pose stalls in a local
 // minimum of |R| at 18 N (a patella 2 mm low, 0.06 rad mis-flexed, quadriceps 139 N instead of
 // 245 N: the patella's flexion with the quadriceps force is the system's softest direction and
@@ -62,7 +63,7 @@ NewtonResult solveStartEquilibrium(KneeEquilibrium& equilibrium, const KneeModel
 // Newton converges in a few iterations.
 bool relaxStartDynamically(KneeSystem& system, const ModelConfig& config, const InitialPose& seated,
                            const std::function<bool()>& expired, Eigen::VectorXd& y,
-                           double& quadriceps_force, long& rhs_evaluations, std::string& message);
+                           long& rhs_evaluations, std::string& message);
 
 // Solves config's activity on `model` (built from config) quasi-statically (simulate() calls it
 // for activity.solver = "quasi_static"; config.activity.solver is not read). The wall time

@@ -71,12 +71,6 @@ TEST(ModelConfig, AnInconsistentModelIsReportedAtTheLineOfItsKey) {
             std::string::npos)
       << e;  // the default start_pose, "equilibrium", is rejected at the activity's section
   e = errorOf(
-      "[activity]\nkind = \"passive_flexion\"\nstart_pose = \"seated\"\nsolver = "
-      "\"quasi_static\"\n");
-  EXPECT_NE(e.find("bad.toml:4: key 'activity.solver': a passive flexion needs the dynamic"),
-            std::string::npos)
-      << e;
-  e = errorOf(
       "[activity]\nkind = \"passive_flexion\"\nstart_pose = \"seated\"\nstart_flexion_deg = "
       "90\nend_flexion_deg = 0\n");
   EXPECT_NE(e.find("bad.toml:5: key 'activity.end_flexion_deg': a passive flexion needs"),

@@ -108,7 +108,6 @@ class ModelGenerator {
     if (a.kind == "passive_flexion") {
       if (!(a.end_flexion_deg > a.start_flexion_deg))
         a.start_flexion_deg = 0, a.end_flexion_deg = 90;
-      a.solver = "dynamic";
       a.start_pose = "seated";
     }
     for (int n = uniform(0, 2); n > 0; --n) {

@@ -74,7 +74,7 @@ struct SolvedPose {
   explicit SolvedPose(double flexion_deg) {
     equilibrium.setVmShare(model.vm_share_initial);
     equilibrium.setFlexion(0, activity.calcTarget(0).angle, activity.calcTibiaMotion(0));
-    x = equilibrium.calcUnknowns(pose.y, pose.y(kControlState));
+    x = equilibrium.calcUnknowns(pose.y, equilibrium.calcSeatedDrive(pose.y));
     NewtonOptions options;
     options.tolerance = 1e-6;
     options.max_iterations = 1000;
@@ -213,6 +213,51 @@ TEST(QuasiStatic, DmAgreesWithASlowDynamicBendOfTheSamePhysics) {
     const auto& value = series(q, band.name);
     for (std::size_t k = 0; k < flexion.size(); ++k) {
       if (flexion[k] < 10) continue;
+      EXPECT_NEAR(value[k], valueAtFlexion(d, band.name, flexion[k]), tolerance)
+          << band.name << " at " << flexion[k] << " deg";
+    }
+  }
+}
+
+TEST(QuasiStatic, PassiveFlexionBalancesTheServoAndAgreesWithASlowDynamicOne) {
+  // A passive flexion (engine/MODEL.md 7b) solved pose by pose: the flexion servo's torque is the
+  // unknown that balances the flexion moment. Bands (issue 13's, stated before the comparison):
+  // condyle AP 0.5 mm, rotations 0.5 deg, TF and PF forces and the servo's moment 5 % of their
+  // peak, over 10-89 deg (the servo's lag, moment / K, keeps the dynamic run a few hundredths of
+  // a degree short of 90), against a 20 s dynamic passive flexion with the quasi-static solver's
+  // physics (friction off; the muscles' drive is constant in a passive flexion).
+  ModelConfig dynamic = defaultModelConfig();
+  dynamic.activity.kind = "passive_flexion";
+  dynamic.activity.start_pose = "seated";
+  dynamic.activity.start_flexion_deg = 0;
+  dynamic.activity.end_flexion_deg = 90;
+  dynamic.activity.duration_s = 20;
+  dynamic.output.sample_rate_Hz = 20;
+  ModelConfig statics = quasiStatic(dynamic);
+  for (auto& [name, pair] : dynamic.contact) pair.friction = 0;
+  const RunResult d = simulate(dynamic), q = simulate(statics);
+  ASSERT_EQ(d.status, RunStatus::Completed) << d.message;
+  ASSERT_EQ(q.status, RunStatus::Completed) << q.message;
+  const auto& flexion = series(q, "flexion");
+  EXPECT_NEAR(flexion.back(), 90, 1e-9);  // every pose at exactly its flexion
+  for (double r : series(q, "equilibrium_residual"))
+    EXPECT_LE(r, statics.activity.quasi_static_tolerance_N);
+  for (double f : series(q, "quadriceps_force")) EXPECT_NEAR(f, 0.02 * (1444 + 2255 + 1873), 1e-9);
+  struct Band {
+    const char* name;
+    double absolute, relative;  // mm or deg; fraction of the dynamic peak
+  };
+  for (const Band& band :
+       {Band{"medial_ap", 0.5, 0}, Band{"lateral_ap", 0.5, 0}, Band{"axial_rotation", 0.5, 0},
+        Band{"varus_valgus", 0.5, 0}, Band{"force_tf_total", 0, 0.05}, Band{"force_pf", 0, 0.05},
+        Band{"flexion_servo_moment", 0, 0.05}}) {
+    double peak = 0;
+    for (double f : flexion)
+      if (f >= 10 && f <= 89) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
+    const double tolerance = band.absolute + band.relative * peak;
+    const auto& value = series(q, band.name);
+    for (std::size_t k = 0; k < flexion.size(); ++k) {
+      if (flexion[k] < 10 || flexion[k] > 89) continue;
       EXPECT_NEAR(value[k], valueAtFlexion(d, band.name, flexion[k]), tolerance)
           << band.name << " at " << flexion[k] << " deg";
     }

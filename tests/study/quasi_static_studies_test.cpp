@@ -4,8 +4,10 @@
 // for one model), its first and last case (the ends of its axes) simulated. A case the engine
 // rejects, or one that does not complete, fails the test with its status and message.
 // The DM model's quasi-static bend stops not_converged at 74 deg (1.6 mm clouds) and at 111 deg
-// (0.78 mm clouds; issue 13, open): the DM study's cases run to 70 deg here, so that a
-// regression before that still fails.
+// (0.78 mm clouds), its passive flexions at 75 deg (68 deg with one bundle per fibre; issue 13,
+// open: a near-singular ML direction of femur and patella, engine/MODEL.md 8a): the DM studies'
+// cases (dm_*) run to 70 deg here (60 with one bundle per fibre), so that a regression before
+// that still fails.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -35,13 +37,14 @@ TEST(QuasiStaticStudiesTest, EveryShippedStudyRunsQuasiStatically) {
     for (const ResolvedCase* c : {&study.cases.front(), &study.cases.back()}) {
       ASSERT_TRUE(c->config) << c->spec.id << ": " << c->rejection;
       ModelConfig config = *c->config;
-      if (name == "dm_cloud_density") config.activity.end_flexion_deg = 70;
+      if (name.rfind("dm_", 0) == 0)
+        config.activity.end_flexion_deg = name == "dm_passive_flexion_fibres" ? 60 : 70;
       const RunResult run = simulate(config);
       EXPECT_EQ(run.status, RunStatus::Completed)
           << c->spec.id << " (" << c->spec.label << "): " << run.message;
     }
   }
-  EXPECT_EQ(studies, 11);
+  EXPECT_EQ(studies, 13);
 }
 
 }  // namespace
