@@ -45,6 +45,15 @@ struct ContactLaw {
     if (power_exponent == 2.0) return power_stiffness * (x * x);
     return power_stiffness * std::pow(x, power_exponent);
   }
+  // dp/dd [Pa/m] for d > 0 (the analytic contact Jacobian, contact_pair_jacobian.hpp).
+  double calcPressureSlope(double d) const {
+    if (kind == ContactLawKind::ElasticFoundation) return calcFoundationStiffness();
+    const double x = d / kPowerLawReferenceDepth;
+    const double scale = power_stiffness / kPowerLawReferenceDepth;
+    if (power_exponent == 1.0) return scale;
+    if (power_exponent == 2.0) return scale * 2.0 * x;
+    return scale * power_exponent * std::pow(x, power_exponent - 1.0);
+  }
   double calcEnergyDensity(double d) const {
     if (kind == ContactLawKind::ElasticFoundation) return 0.5 * calcFoundationStiffness() * d * d;
     const double x = d / kPowerLawReferenceDepth;

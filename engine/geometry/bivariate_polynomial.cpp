@@ -136,6 +136,36 @@ double BivariatePolynomial::calcValueAndGradient(double u, double v, Vec2& gradi
   return value;
 }
 
+double BivariatePolynomial::calcValueGradientHessian(double u, double v, Vec2& gradient,
+                                                     Vec3& hessian) const {
+  const double s = (u - centre_.x()) * inverseScale_.x();
+  const double t = (v - centre_.y()) * inverseScale_.y();
+  // h = sum_i s^i r_i(t), r_i(t) = sum_j c_ij t^j: Horner in t for r, r', r'', then in s for
+  // h, h_s, h_ss (from r) and h_t, h_st (from r'), h_tt (from r''); each derivative is updated
+  // before the quantity it is taken of (b'' = b'' s + 2 b', b' = b' s + b, b = b s + a).
+  const int n = degree_;
+  double value = 0, ds = 0, dss = 0, dt = 0, dst = 0, dtt = 0;
+  for (int i = n; i >= 0; --i) {
+    const int offset = i * (n + 1) - i * (i - 1) / 2;  // index of c_i0
+    double r = 0, rt = 0, rtt = 0;
+    for (int j = n - i; j >= 0; --j) {
+      rtt = rtt * t + 2.0 * rt;
+      rt = rt * t + r;
+      r = r * t + coefficients_[offset + j];
+    }
+    dss = dss * s + 2.0 * ds;
+    ds = ds * s + value;
+    value = value * s + r;
+    dst = dst * s + dt;
+    dt = dt * s + rt;
+    dtt = dtt * s + rtt;
+  }
+  const double iu = inverseScale_.x(), iv = inverseScale_.y();
+  gradient = Vec2(ds * iu, dt * iv);
+  hessian = Vec3(dss * iu * iu, dst * iu * iv, dtt * iv * iv);
+  return value;
+}
+
 void BivariatePolynomial::calcValuesAndGradients(std::span<const double> u,
                                                  std::span<const double> v, std::span<double> h,
                                                  std::span<double> h_u,

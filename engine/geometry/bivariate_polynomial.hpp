@@ -7,6 +7,8 @@
 // Evaluation is Horner's scheme in t inside Horner's scheme in s (compiled once per degree so
 // that it unrolls); the gradient is
 //   dh/du = (dh/ds) / su,   dh/dv = (dh/dt) / sv.
+// and calcValueGradientHessian adds the second derivatives (h_uu, h_uv, h_vv) [1/m] by the same
+// nested Horner scheme carried to second order (for the analytic contact Jacobian).
 // Valid for degree 0..12; the constructor rejects anything else (InputError).
 #pragma once
 
@@ -35,6 +37,8 @@ class BivariatePolynomial {
   double calcValue(double u, double v) const;
   // Value and gradient (dh/du, dh/dv) in one pass.
   double calcValueAndGradient(double u, double v, Vec2& gradient) const;
+  // Value, gradient (dh/du, dh/dv) and Hessian (h_uu, h_uv, h_vv) [1/m] in one pass.
+  double calcValueGradientHessian(double u, double v, Vec2& gradient, Vec3& hessian) const;
   // The same for a batch of points: h[k], h_u[k], h_v[k] at (u[k], v[k]) for k < u.size(); all
   // spans have the same size. Bit for bit the results of calcValue and calcValueAndGradient,
   // four points at a time in SIMD lanes (the contact hot path).

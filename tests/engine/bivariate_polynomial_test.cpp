@@ -89,6 +89,33 @@ TEST(BivariatePolynomial, GradientMatchesFiniteDifferences) {
   }
 }
 
+TEST(BivariatePolynomial, HessianMatchesFiniteDifferencesOfTheGradient) {
+  for (int degree : {0, 1, 2, 4, 6, 8, 12}) {
+    const BivariatePolynomial p = makeRandomPolynomial(degree, 40 + degree);
+    std::mt19937 rng(degree);
+    std::uniform_real_distribution<double> U(-0.025, 0.025);
+    const double e = 1e-7;  // [m], central differences of the gradient
+    for (int k = 0; k < 30; ++k) {
+      const double u = U(rng), v = U(rng);
+      Vec2 grad, gradRef, gu0, gu1, gv0, gv1;
+      Vec3 hess;
+      const double h = p.calcValueGradientHessian(u, v, grad, hess);
+      EXPECT_NEAR(h, p.calcValueAndGradient(u, v, gradRef), 1e-15);
+      EXPECT_NEAR((grad - gradRef).norm(), 0.0, 1e-12 * (gradRef.norm() + 1.0));
+      p.calcValueAndGradient(u + e, v, gu1);
+      p.calcValueAndGradient(u - e, v, gu0);
+      p.calcValueAndGradient(u, v + e, gv1);
+      p.calcValueAndGradient(u, v - e, gv0);
+      const Vec2 dgdu = (gu1 - gu0) / (2 * e), dgdv = (gv1 - gv0) / (2 * e);
+      const double tol = 1e-6 * (hess.norm() + 1e-3 / (0.018 * 0.018));
+      EXPECT_NEAR(hess.x(), dgdu.x(), tol) << "degree " << degree;
+      EXPECT_NEAR(hess.y(), dgdu.y(), tol) << "degree " << degree;
+      EXPECT_NEAR(hess.y(), dgdv.x(), tol) << "degree " << degree;
+      EXPECT_NEAR(hess.z(), dgdv.y(), tol) << "degree " << degree;
+    }
+  }
+}
+
 TEST(BivariatePolynomial, BatchEvaluationIsBitIdenticalToScalar) {
   const BivariatePolynomial p = makeRandomPolynomial(6, 7);
   std::mt19937 rng(3);

@@ -2,3 +2,4 @@
 tkasim_add_test(contact_law_test SOURCES contact_law_test.cpp LIBS tkasim_engine tkasim_test_support)
 tkasim_add_test(contact_pair_test SOURCES contact_pair_test.cpp LIBS tkasim_engine tkasim_test_support)
 tkasim_add_test(contact_culling_test SOURCES contact_culling_test.cpp LIBS tkasim_engine)
+tkasim_add_test(contact_pair_jacobian_test SOURCES contact_pair_jacobian_test.cpp LIBS tkasim_engine tkasim_test_support)
