@@ -148,8 +148,10 @@ struct CvodeBdf::Impl {
       linear_solver.reset(SUNLinSol_Dense(y.get(), jacobian.get(), context.get()));
     }
     if (!linear_solver) throw std::runtime_error("cvode_bdf: making the linear solver failed");
-    // No CVodeSetJacFn: CVODE forms J by difference quotients.
     check(CVodeSetLinearSolver(mem, linear_solver.get(), jacobian.get()), "CVodeSetLinearSolver");
+    // Without a CVodeSetJacFn, CVODE forms J by difference quotients.
+    if (options.jacobian == CvodeJacobian::System && system.providesJacobian())
+      check(CVodeSetJacFn(mem, &Impl::calcJacobian), "CVodeSetJacFn");
     check(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
     check(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep");
     check(CVodeSetMinStep(mem, options.min_step), "CVodeSetMinStep");
@@ -184,6 +186,21 @@ struct CvodeBdf::Impl {
       double* ydot = N_VGetArrayPointer(ydot_out);
       if (!self->system.calcDerivative(t, N_VGetArrayPointer(y_in), ydot)) return 1;
       return Eigen::Map<const Eigen::VectorXd>(ydot, self->n).allFinite() ? 0 : 1;
+    } catch (...) {
+      self->pending_exception = std::current_exception();
+      return -1;
+    }
+  }
+
+  // CVLsJacFn: J = df/dy into the dense matrix (column-major, leading dimension n); 0 =
+  // success, 1 = recoverable failure, -1 = abort (an exception, rethrown from advanceTo).
+  static int calcJacobian(sunrealtype t, N_Vector y_in, N_Vector /*fy*/, SUNMatrix jac,
+                          void* user_data, N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user_data);
+    try {
+      double* J = SUNDenseMatrix_Data(jac);
+      if (!self->system.calcJacobian(t, N_VGetArrayPointer(y_in), J)) return 1;
+      return Eigen::Map<const Eigen::MatrixXd>(J, self->n, self->n).allFinite() ? 0 : 1;
     } catch (...) {
       self->pending_exception = std::current_exception();
       return -1;

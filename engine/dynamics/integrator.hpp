@@ -35,6 +35,12 @@ enum class CvodeLinearSolver {
   SundialsDense,  // SUNLinSol_Dense: SUNDIALS' own dense LU (the reference for the other)
 };
 
+// CvodeBdf only: how the Newton matrix's J = df/dy is formed (cvode_integrator.hpp).
+enum class CvodeJacobian {
+  System,              // OdeSystem::calcJacobian when the system provides it, else as below
+  DifferenceQuotient,  // CVODE's dense difference quotients, one derivative per column
+};
+
 struct IntegratorOptions {
   double rel_tol = 1e-6;              // [-] > 0
   double abs_tol = 1e-8;              // [unit of y_i] > 0; for components without an entry below
@@ -45,6 +51,7 @@ struct IntegratorOptions {
   long max_steps = 10'000'000;        // > 0; accepted steps per advanceTo call
   int max_order = 5;                  // CvodeBdf only: highest BDF order, 1..5
   CvodeLinearSolver linear_solver = CvodeLinearSolver::EigenLu;  // CvodeBdf only
+  CvodeJacobian jacobian = CvodeJacobian::System;                // CvodeBdf only
 };
 
 struct IntegratorStats {     // cumulative since the last reset()

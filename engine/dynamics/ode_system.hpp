@@ -15,6 +15,14 @@ class OdeSystem {
   virtual ~OdeSystem() = default;
   virtual int size() const = 0;
   virtual bool calcDerivative(double t, const double* y, double* ydot) = 0;
+  // Systems that can form J = df/dy themselves (cheaper than n difference quotients) say so and
+  // write it column-major (size() x size(), leading dimension size()) at (t, y); false: J cannot
+  // be evaluated there (the integrator treats it like a failed derivative). The integrators use
+  // it when IntegratorOptions::jacobian asks for it (integrator.hpp).
+  virtual bool providesJacobian() const { return false; }
+  virtual bool calcJacobian(double /*t*/, const double* /*y*/, double* /*jacobian*/) {
+    return false;
+  }
 };
 
 }  // namespace tkasim

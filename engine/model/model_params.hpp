@@ -239,6 +239,9 @@ struct IntegratorParams {
   double abs_tol_velocity_mm_s = 1;  // velocities; angular velocities this per metre (rad/s)
   int max_order = 5;                 // cvode_bdf: highest BDF order
   double max_step_s = 5e-3;
+  // cvode_bdf: "analytic" (the knee's Jacobian by stages, engine/sim/knee_jacobian.hpp) or
+  // "difference_quotient" (CVODE's, one right-hand side per state).
+  std::string jacobian = "analytic";
 };
 
 // Geometry imported from CAD (tkasim geometry writes these sections). A surface or cloud with

@@ -479,6 +479,10 @@ void addFixedFields(Builder& f) {
   f.integer("integrator.max_order", in / &IntegratorParams::max_order, 1, 5,
             "cvode_bdf: highest BDF order");
   f.num("integrator.max_step_s", in / &IntegratorParams::max_step_s, "s", 1e-6, 1, "largest step");
+  f.text("integrator.jacobian", in / &IntegratorParams::jacobian,
+         {"analytic", "difference_quotient"},
+         "cvode_bdf: the Newton matrix's Jacobian by stages with analytic contact (analytic) or "
+         "CVODE's difference quotients of the whole right-hand side");
   f.num("output.sample_rate_Hz", m / &ModelParams::output / &OutputParams::sample_rate_Hz, "Hz", 1,
         10000, "output sample rate");
 }

@@ -8,6 +8,7 @@ tkasim_engine_library(sim DEPS common geometry contact dynamics statics model SO
   flexion_controller.cpp
   initial_pose.cpp
   knee_equilibrium.cpp
+  knee_jacobian.cpp
   knee_control.cpp
   knee_data.cpp
   knee_loads.cpp

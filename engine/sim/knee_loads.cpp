@@ -15,6 +15,11 @@ void calcKneeLoads(const KneeModel& model, const KneeCalibration& calibration,
   } else {
     calcContactForces(model, data);
   }
+  calcLoadsAfterContact(model, calibration, drive, data);
+}
+
+void calcLoadsAfterContact(const KneeModel& model, const KneeCalibration& calibration,
+                           const MuscleDrive& drive, KneeData& data) {
   calcLigamentForces(model, calibration, data);
   calcMuscleForces(model, drive, data);
   calcExternalLoads(model, calibration, data);

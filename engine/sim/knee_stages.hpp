@@ -82,6 +82,10 @@ Vec3 calcHipExtensorTorque_W(const KneeModel& model, const Vec3& hip_W);
 // goes to data.contact_seconds.
 void calcKneeLoads(const KneeModel& model, const KneeCalibration& calibration,
                    const MuscleDrive& drive, KneeData& data, bool time_contact = false);
+// Stages 3-5 in order (calcKneeLoads after the contact stage): the analytic Jacobian
+// (knee_jacobian.hpp) differentiates contact itself and these by finite differences.
+void calcLoadsAfterContact(const KneeModel& model, const KneeCalibration& calibration,
+                           const MuscleDrive& drive, KneeData& data);
 
 // The dynamic solver's controllers at time t (engine/MODEL.md section 6): the flexion
 // controller (flexion_controller.hpp) on the flexion speed error gives the quadriceps force;

@@ -4,13 +4,15 @@
 //   from the flexion speed error, VM share) -> calcKneeLoads (contact, ligaments, muscles,
 //   external loads) -> calcStateDerivative,
 // on its own KneeData (data() holds the last evaluation, for the outputs). The state layout
-// is in knee_state.hpp.
+// is in knee_state.hpp. Its Jacobian is assembled by stages, contact analytically
+// (knee_jacobian.hpp).
 #pragma once
 
 #include <utility>
 
 #include "engine/dynamics/ode_system.hpp"
 #include "engine/sim/activity.hpp"
+#include "engine/sim/knee_jacobian.hpp"
 #include "engine/sim/knee_stages.hpp"
 
 namespace tkasim {
@@ -21,6 +23,9 @@ class KneeSystem : public OdeSystem {
 
   int size() const override { return kStateSize; }
   bool calcDerivative(double t, const double* y, double* ydot) override;
+  // J = df/dy by stages (knee_jacobian.hpp), column-major 34 x 34.
+  bool providesJacobian() const override { return true; }
+  bool calcJacobian(double t, const double* y, double* jacobian) override;
   // Evaluates at (t, y) into data(); with time_contact the wall time of the contact stage is
   // measured (data().contact_seconds). Returns false on a non-finite derivative.
   bool evaluate(double t, const double* y, double* ydot, bool time_contact = false);
@@ -37,6 +42,7 @@ class KneeSystem : public OdeSystem {
   const Activity& activity_;
   KneeCalibration calibration_;
   KneeData data_;
+  KneeJacobian jacobian_;
 };
 
 }  // namespace tkasim

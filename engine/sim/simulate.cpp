@@ -36,6 +36,11 @@ class DeadlineSystem : public OdeSystem {
     }
     return system_.calcDerivative(t, y, ydot);
   }
+  bool providesJacobian() const override { return system_.providesJacobian(); }
+  bool calcJacobian(double t, const double* y, double* jacobian) override {
+    if (limited_ && expired_) return false;
+    return system_.calcJacobian(t, y, jacobian);
+  }
   bool expired() const { return expired_; }
 
  private:
@@ -140,6 +145,9 @@ RunResult simulate(const ModelConfig& config, const RunOptions& options) {
   opts.max_step = config.integrator.max_step_s;
   opts.initial_step = 1e-5;
   opts.max_order = config.integrator.max_order;
+  opts.jacobian = config.integrator.jacobian == "difference_quotient"
+                      ? CvodeJacobian::DifferenceQuotient
+                      : CvodeJacobian::System;
   DeadlineSystem limited(system, wallStart, options.wall_time_limit_s);
   std::unique_ptr<Integrator> integrator = makeIntegrator(config.integrator.method, limited, opts);
   integrator->reset(t0, y);

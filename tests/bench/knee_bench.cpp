@@ -2,7 +2,9 @@
 // settling, 100 Hz output) of the default posterior-stabilised design, at the default cloud
 // spacing (1.6 mm: ~630 points per condyle), a sparse one (3.2 mm) and a dense one (0.75 mm:
 // ~2,700 per condyle), with CVODE BDF; the default with the explicit Dormand-Prince method; and
-// the DM model (studies/models/dm_cr.toml: CAD-derived surfaces, 1.6 mm clouds) with CVODE BDF.
+// the DM model (studies/models/dm_cr.toml: CAD-derived surfaces, 1.6 mm clouds) with CVODE BDF;
+// *DQ: Default, Dense and DM with CVODE's difference-quotient Jacobian instead of the analytic
+// one (integrator.jacobian), for comparison.
 // Counters: rhs_evals (right-hand-side evaluations, Jacobian columns included), steps,
 // jacobians and lu_factorisations (of CVODE's Newton matrix),
 // contact_share (share of the wall time spent in contact evaluation), condyle_points,
@@ -20,9 +22,11 @@
 namespace tkasim {
 namespace {
 
-ModelConfig benchModel(double spacing_mm, const std::string& method) {
+ModelConfig benchModel(double spacing_mm, const std::string& method,
+                       const std::string& jacobian = "analytic") {
   return parseModelText("[design.femur]\ncloud_spacing_mm = " + std::to_string(spacing_mm) +
-                            "\n[integrator]\nmethod = \"" + method + "\"\n",
+                            "\n[integrator]\nmethod = \"" + method + "\"\njacobian = \"" +
+                            jacobian + "\"\n",
                         "knee_bench");
 }
 
@@ -48,8 +52,9 @@ void runModel(benchmark::State& state, const ModelConfig& config, std::size_t co
   state.counters["ok"] = result.status == RunStatus::Completed ? 1.0 : 0.0;
 }
 
-void runBend(benchmark::State& state, double spacing_mm, const std::string& method) {
-  const ModelConfig config = benchModel(spacing_mm, method);
+void runBend(benchmark::State& state, double spacing_mm, const std::string& method,
+             const std::string& jacobian = "analytic") {
+  const ModelConfig config = benchModel(spacing_mm, method, jacobian);
   const ContactGeometry geometry = generateImplant(config.design);
   runModel(state, config, geometry.findCloud("femur.medial_condyle")->size());
 }
@@ -66,17 +71,33 @@ void BM_DeepKneeBendDense(benchmark::State& s) {
 void BM_DeepKneeBendDopri(benchmark::State& s) {
   runBend(s, 1.6, "dopri45");
 }
-void BM_DeepKneeBendDM(benchmark::State& s) {
-  const ModelConfig config =
-      loadModelFile(std::string(TKASIM_SOURCE_DIR) + "/studies/models/dm_cr.toml");
+void runDM(benchmark::State& s, const std::string& jacobian) {
+  ModelConfig config = loadModelFile(std::string(TKASIM_SOURCE_DIR) + "/studies/models/dm_cr.toml");
+  config.integrator.jacobian = jacobian;
   const auto medial = config.geometry.clouds.find("femur.medial_condyle");
   runModel(s, config, medial != config.geometry.clouds.end() ? medial->second.points_mm.size() : 0);
+}
+void BM_DeepKneeBendDM(benchmark::State& s) {
+  runDM(s, "analytic");
+}
+// The same with CVODE's difference-quotient Jacobian (integrator.jacobian), for comparison.
+void BM_DeepKneeBendDefaultDQ(benchmark::State& s) {
+  runBend(s, 1.6, "cvode_bdf", "difference_quotient");
+}
+void BM_DeepKneeBendDenseDQ(benchmark::State& s) {
+  runBend(s, 0.75, "cvode_bdf", "difference_quotient");
+}
+void BM_DeepKneeBendDMDQ(benchmark::State& s) {
+  runDM(s, "difference_quotient");
 }
 BENCHMARK(BM_DeepKneeBendDefault)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DeepKneeBendSparse)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DeepKneeBendDense)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DeepKneeBendDopri)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_DeepKneeBendDM)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DeepKneeBendDefaultDQ)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DeepKneeBendDenseDQ)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_DeepKneeBendDMDQ)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 }  // namespace tkasim

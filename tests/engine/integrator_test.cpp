@@ -491,6 +491,74 @@ TEST(IntegratorStiffness, CvodeNeedsFarFewerDerivativeEvaluationsThanDopri) {
       << "dopri " << dopri.stats.rhs_evaluations << ", cvode " << cvode.stats.rhs_evaluations;
 }
 
+// --- the system's own Jacobian (CvodeJacobian::System) -------------------------------------------
+
+// StiffLinear with its exact Jacobian A (column-major), or one that fails (mode = Fail) or
+// throws (mode = Throw) from calcJacobian.
+class StiffLinearWithJacobian : public test::StiffLinear {
+ public:
+  enum Mode { Exact, Fail, Throw };
+  StiffLinearWithJacobian(double l1, double l2, Mode mode)
+      : StiffLinear(l1, l2), l1_(l1), l2_(l2), mode_(mode) {}
+  bool providesJacobian() const override { return true; }
+  bool calcJacobian(double, const double*, double* J) override {
+    ++jacobians;
+    if (mode_ == Throw) throw std::runtime_error("jacobian bug");
+    const double p = 0.5 * (l1_ + l2_), q = 0.5 * (l1_ - l2_);
+    J[0] = -p;  // (0, 0)
+    J[1] = -q;  // (1, 0)
+    J[2] = -q;  // (0, 1)
+    J[3] = -p;  // (1, 1)
+    return mode_ == Exact;
+  }
+  long jacobians = 0;
+
+ private:
+  double l1_, l2_;
+  Mode mode_;
+};
+
+TEST(CvodeJacobian, SystemJacobianReplacesTheDifferenceQuotientsWithTheSameSolution) {
+  const Eigen::Vector2d y0(1.0, 3.0);
+  IntegratorOptions options = makeOptions(1e-6, 1e-9);
+  options.max_step = 1.0;
+  const std::vector<double> times = {0.01, 0.5, 2.0};
+  StiffLinearWithJacobian exact(1.0, 1e4, StiffLinearWithJacobian::Exact);
+  const Trajectory withJ = integrate(IntegratorKind::CvodeBdf, exact, options, 0.0, y0, times);
+  options.jacobian = CvodeJacobian::DifferenceQuotient;
+  StiffLinearWithJacobian unused(1.0, 1e4, StiffLinearWithJacobian::Exact);
+  const Trajectory dq = integrate(IntegratorKind::CvodeBdf, unused, options, 0.0, y0, times);
+  ASSERT_TRUE(withJ.ok) << withJ.message;
+  ASSERT_TRUE(dq.ok) << dq.message;
+  EXPECT_EQ(unused.jacobians, 0);  // the option turns the system's Jacobian off
+  EXPECT_EQ(exact.jacobians, withJ.stats.jacobian_evaluations);
+  EXPECT_GT(withJ.stats.jacobian_evaluations, 0);
+  // Difference quotients cost n = 2 right-hand sides per Jacobian (counted in the statistics);
+  // the system's Jacobian none.
+  EXPECT_EQ(dq.stats.rhs_evaluations, unused.calls());
+  EXPECT_LT(withJ.stats.rhs_evaluations, dq.stats.rhs_evaluations);
+  EXPECT_EQ(withJ.stats.rhs_evaluations, exact.calls());
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const Eigen::Vector2d ref = exact.calcExactState(times[k], y0);
+    // the same accuracy as the difference-quotient run: within 1e-5 of the exact solution
+    EXPECT_LT((withJ.states[k] - ref).norm(), 1e-5 * (1 + ref.norm())) << "t = " << times[k];
+    EXPECT_LT((dq.states[k] - ref).norm(), 1e-5 * (1 + ref.norm())) << "t = " << times[k];
+  }
+}
+
+TEST(CvodeJacobian, AFailingJacobianIsAReportedFailureAndAThrowingOneIsRethrown) {
+  const Eigen::Vector2d y0(1.0, 3.0);
+  IntegratorOptions options = makeOptions(1e-6, 1e-9);
+  StiffLinearWithJacobian failing(1.0, 1e4, StiffLinearWithJacobian::Fail);
+  const Trajectory r = integrate(IntegratorKind::CvodeBdf, failing, options, 0.0, y0, {1.0});
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("cvode_bdf failed"), std::string::npos) << r.message;
+  EXPECT_GT(failing.jacobians, 0);
+  StiffLinearWithJacobian throwing(1.0, 1e4, StiffLinearWithJacobian::Throw);
+  EXPECT_THROW(integrate(IntegratorKind::CvodeBdf, throwing, options, 0.0, y0, {1.0}),
+               std::runtime_error);
+}
+
 // --- names --------------------------------------------------------------------------------------
 
 TEST(IntegratorKindNames, RoundTripAndRejectUnknown) {

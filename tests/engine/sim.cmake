@@ -18,3 +18,6 @@ tkasim_add_test(output_channels_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/output_ch
 # the quasi-static solver (engine/sim/quasi_static.hpp)
 tkasim_add_test(quasi_static_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/quasi_static_test.cpp
                 LIBS tkasim_engine)
+# the knee's Jacobian by stages (engine/sim/knee_jacobian.hpp), on default and DM bends
+tkasim_add_test(knee_jacobian_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/knee_jacobian_test.cpp
+                LIBS tkasim_engine)
