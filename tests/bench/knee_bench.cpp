@@ -5,7 +5,8 @@
 // the DM model (studies/models/dm_cr.toml: CAD-derived surfaces, 1.6 mm clouds) with CVODE BDF;
 // *DQ: Default, Dense and DM with CVODE's difference-quotient Jacobian instead of the analytic
 // one (integrator.jacobian), for comparison.
-// Counters: rhs_evals (right-hand-side evaluations, Jacobian columns included), steps,
+// Counters: rhs_evals (right-hand-side evaluations, difference-quotient Jacobian columns
+// included), steps, rejected (step attempts retried),
 // jacobians and lu_factorisations (of CVODE's Newton matrix),
 // contact_share (share of the wall time spent in contact evaluation), condyle_points,
 // tf_peak_bw (peak total tibiofemoral force, to see the runs agree) and ok (1: completed).
@@ -44,6 +45,7 @@ void runModel(benchmark::State& state, const ModelConfig& config, std::size_t co
   }
   state.counters["rhs_evals"] = static_cast<double>(result.stats.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(result.stats.steps);
+  state.counters["rejected"] = static_cast<double>(result.stats.rejected_steps);
   state.counters["jacobians"] = static_cast<double>(result.stats.jacobian_evaluations);
   state.counters["lu_factorisations"] = static_cast<double>(result.stats.lu_factorisations);
   state.counters["contact_share"] = result.stats.contact_time_share;

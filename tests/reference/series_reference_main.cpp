@@ -2,7 +2,9 @@
 // fingerprints.
 //   series_reference --write FILE    runs every case, writes FILE (the reference)
 //   series_reference --check FILE    runs every case, compares with FILE; exit 1 on a mismatch
-//   options: --threads N (cases run in parallel, default 2), --only ID[,ID...] (a subset)
+//   options: --threads N (cases run in parallel, default 2), --only ID[,ID...] (a subset),
+//            --jacobian analytic|difference_quotient (every case's integrator.jacobian, to
+//            compare the two: tests/bench/README.md)
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
   std::string write, check;
   std::set<std::string> only;
   int threads = 2;
+  std::string jacobian;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--write" && i + 1 < argc) {
@@ -30,13 +33,17 @@ int main(int argc, char** argv) {
       check = argv[++i];
     } else if (a == "--threads" && i + 1 < argc) {
       threads = std::stoi(argv[++i]);
+    } else if (a == "--jacobian" && i + 1 < argc &&
+               (std::strcmp(argv[i + 1], "analytic") == 0 ||
+                std::strcmp(argv[i + 1], "difference_quotient") == 0)) {
+      jacobian = argv[++i];
     } else if (a == "--only" && i + 1 < argc) {
       std::istringstream ids(argv[++i]);
       for (std::string id; std::getline(ids, id, ',');) only.insert(id);
     } else {
       std::fprintf(stderr,
                    "usage: series_reference (--write FILE | --check FILE) [--threads N] "
-                   "[--only ID,...]\n");
+                   "[--only ID,...] [--jacobian analytic|difference_quotient]\n");
       return 2;
     }
   }
@@ -48,6 +55,8 @@ int main(int argc, char** argv) {
   if (!only.empty())
     std::erase_if(cases, [&](const reference::ReferenceCase& c) { return !only.count(c.id); });
   std::vector<reference::SeriesFingerprint> prints(cases.size());
+  if (!jacobian.empty())
+    for (reference::ReferenceCase& c : cases) c.config.integrator.jacobian = jacobian;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   tbb::parallel_for(std::size_t(0), cases.size(), [&](std::size_t k) {
     prints[k] = reference::calcFingerprint(simulate(cases[k].config));
