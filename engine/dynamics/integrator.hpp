@@ -9,7 +9,8 @@
 //     control (dormand_prince.hpp). Cheap per step, but its step is bounded by stability on
 //     stiff problems (|h lambda| <~ 3.3 for real negative eigenvalues lambda).
 //   - CvodeBdf ("cvode_bdf"): SUNDIALS CVODE, variable-order (1..max_order) variable-step BDF
-//     with Newton iteration and a dense difference-quotient Jacobian (cvode_integrator.hpp);
+//     with Newton iteration and a dense Jacobian, the system's own (OdeSystem::calcJacobian) or
+//     CVODE's difference quotients (IntegratorOptions::jacobian; cvode_integrator.hpp);
 //     suited to stiff penalty contact.
 // Both land exactly on every t_out (the last step is clipped, never interpolated past t_out) and
 // are deterministic: the same inputs give bit-identical outputs and statistics.
