@@ -145,7 +145,9 @@ TEST_F(ContactPairJacobianTest, MatchesCentralDifferencesForGrazingDeepAndEdgeCo
       const Case c = makeCase(rng, u, v, d);
       const ContactPairResult r = evaluateContactPair(cloud, plateau, law, c.cloud, c.surface);
       ASSERT_GT(r.summary.points_in_contact, 0) << "trial " << trial;
-      if (type == 0) EXPECT_LT(r.summary.points_in_contact, 60) << "grazing trial " << trial;
+      if (type == 0) {
+        EXPECT_LT(r.summary.points_in_contact, 60) << "grazing trial " << trial;
+      }
       const ContactPairJacobian J =
           calcContactPairJacobian(cloud, plateau, law, c.cloud, c.surface);
       const ContactPairJacobian Jfd = calcFiniteDifferenceJacobian(cloud, plateau, law, c);
