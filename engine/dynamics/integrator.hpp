@@ -9,7 +9,8 @@
 //     control (dormand_prince.hpp). Cheap per step, but its step is bounded by stability on
 //     stiff problems (|h lambda| <~ 3.3 for real negative eigenvalues lambda).
 //   - CvodeBdf ("cvode_bdf"): SUNDIALS CVODE, variable-order (1..max_order) variable-step BDF
-//     with Newton iteration and a dense difference-quotient Jacobian (cvode_integrator.hpp);
+//     with Newton iteration and a dense Jacobian, the system's own (OdeSystem::calcJacobian) or
+//     CVODE's difference quotients (IntegratorOptions::jacobian; cvode_integrator.hpp);
 //     suited to stiff penalty contact.
 // Both land exactly on every t_out (the last step is clipped, never interpolated past t_out) and
 // are deterministic: the same inputs give bit-identical outputs and statistics.
@@ -35,6 +36,12 @@ enum class CvodeLinearSolver {
   SundialsDense,  // SUNLinSol_Dense: SUNDIALS' own dense LU (the reference for the other)
 };
 
+// CvodeBdf only: how the Newton matrix's J = df/dy is formed (cvode_integrator.hpp).
+enum class CvodeJacobian {
+  System,              // OdeSystem::calcJacobian when the system provides it, else as below
+  DifferenceQuotient,  // CVODE's dense difference quotients, one derivative per column
+};
+
 struct IntegratorOptions {
   double rel_tol = 1e-6;              // [-] > 0
   double abs_tol = 1e-8;              // [unit of y_i] > 0; for components without an entry below
@@ -45,6 +52,7 @@ struct IntegratorOptions {
   long max_steps = 10'000'000;        // > 0; accepted steps per advanceTo call
   int max_order = 5;                  // CvodeBdf only: highest BDF order, 1..5
   CvodeLinearSolver linear_solver = CvodeLinearSolver::EigenLu;  // CvodeBdf only
+  CvodeJacobian jacobian = CvodeJacobian::System;                // CvodeBdf only
 };
 
 struct IntegratorStats {     // cumulative since the last reset()

@@ -36,6 +36,11 @@ class DeadlineSystem : public OdeSystem {
     }
     return system_.calcDerivative(t, y, ydot);
   }
+  bool providesJacobian() const override { return system_.providesJacobian(); }
+  bool calcJacobian(double t, const double* y, double* jacobian) override {
+    if (limited_ && expired_) return false;
+    return system_.calcJacobian(t, y, jacobian);
+  }
   bool expired() const { return expired_; }
 
  private:
@@ -101,6 +106,8 @@ IntegratorOptions makeKneeIntegratorOptions(const IntegratorParams& p) {
   opts.max_step = p.max_step_s;
   opts.initial_step = 1e-5;
   opts.max_order = p.max_order;
+  opts.jacobian = p.jacobian == "difference_quotient" ? CvodeJacobian::DifferenceQuotient
+                                                      : CvodeJacobian::System;
   return opts;
 }
 
