@@ -35,7 +35,7 @@ struct RunStats {
   long steps = 0;
   long rejected_steps = 0;
   double contact_time_share = 0.0;  // share of the wall time spent in contact evaluation
-  long jacobian_evaluations = 0;    // Jacobians computed (by finite differences)
+  long jacobian_evaluations = 0;    // Jacobians computed
   long lu_factorisations = 0;       // dynamic (cvode_bdf): Newton-matrix factorisations
 };
 

@@ -20,7 +20,9 @@ RunResult simulate(const ModelConfig& config, const RunOptions& options = {});
 // The integrator's options of a dynamic run of the knee (the model's integrator section; the
 // absolute tolerances per state: positions and velocities as given, angles and angular
 // velocities the same numbers per metre, the controller's force integral 1 N per mm of position
-// tolerance). Also the quasi-static solver's dynamic relaxation (quasi_static.hpp).
+// tolerance; CVODE's Jacobian: the knee's own, knee_jacobian.hpp, or SUNDIALS' difference
+// quotients, integrator.jacobian). Also the quasi-static solver's dynamic relaxation
+// (quasi_static.hpp).
 IntegratorOptions makeKneeIntegratorOptions(const IntegratorParams& params);
 
 }  // namespace tkasim
