@@ -15,6 +15,8 @@ python3-h5py and python3-numpy.
 
 import os
 import re
+import resource
+import signal
 import sys
 
 # Reading a file that tkasim still has open for writing must not fail on HDF5's file lock.
@@ -47,6 +49,16 @@ class TkasimError(Exception):
 MAX_TABLE_BYTES = 1 << 30
 MAX_SERIES_SAMPLES = 1 << 26
 MAX_DEFLATE_RATIO = 1100.0
+
+
+# The first read of a file happens in a forked child process (read_in_child_first), with its
+# address space limited to what the parent uses plus this much (and a multiple of the file size):
+# a size field that a damaged file declares then makes the child fail, not the reader.
+GUARD_MEMORY_BYTES = 512 << 20
+GUARD_MEMORY_PER_FILE_BYTE = 16
+# The child's exit code when it refused the file (the reason comes back through a pipe); 0 when
+# it read everything.
+GUARD_REFUSED = 3
 
 
 def fail(message, code=2):
@@ -97,12 +109,119 @@ def attrs_dict(obj):
     return {k: _attr(obj, k) for k in obj.attrs.keys()}
 
 
+class _Refusal(Exception):
+    """An object the guard's walk could not read, or will not read (its message names it)."""
+
+
+_READ_ERRORS = (OSError, KeyError, ValueError, TypeError, RuntimeError)
+
+
+def _walk_every_object(h5, path):
+    """Reads every attribute and dataset of the file once, through every group's links, the way
+    the readers below and the plot scripts do (link iteration, attributes, whole datasets).
+    Raises _Refusal at the first object that does not read, whose read would allocate more than
+    the file backs, or that points outside the file. A file tkasim wrote reads without an error;
+    after an error HDF5 may decode the same bytes differently when they are read again in
+    another order (a group whose link iteration failed on a checksum crashed the next
+    iteration), so the reader does not go on with such a file."""
+    def refuse(obj, what):
+        raise _Refusal(f"{path}: {obj.name}: {what}; the file is damaged or not what tkasim "
+                       "writes (or tkasim is writing it: try again when it has flushed)")
+
+    seen = set()
+    todo = [h5]
+    while todo:
+        obj = todo.pop()
+        try:
+            for name in obj.attrs.keys():
+                obj.attrs[name]
+            if isinstance(obj, h5py.Dataset):
+                declared = int(np.prod(obj.shape or (1,), dtype=float)) * obj.dtype.itemsize
+                stored = obj.id.get_storage_size()
+                ratio = MAX_DEFLATE_RATIO if obj.compression else 1.0
+                if declared > (1 << 20) and declared > ratio * stored:
+                    refuse(obj, f"declares {declared} bytes of data but stores only {stored}")
+                obj[()]
+                continue
+            for name in obj.keys():
+                link = obj.get(name, getlink=True)
+                if isinstance(link, h5py.ExternalLink):
+                    refuse(obj, f"link {name!r} points to another file ({link.filename}); "
+                                "tkasim writes none")
+                if not isinstance(link, h5py.HardLink):
+                    continue  # a soft link: its target is read through its hard link
+                child = obj[name]
+                address = h5py.h5o.get_info(child.id).addr
+                if address not in seen:
+                    seen.add(address)
+                    todo.append(child)
+        except _READ_ERRORS as e:
+            refuse(obj, f"cannot read it ({type(e).__name__}: {e})")
+
+
+def read_in_child_first(path):
+    """Reads the whole file once in a forked child process (issue 19): HDF5 1.10 checks no
+    checksum on some of its own structures (the global heap of variable-length strings, the
+    blocks of link names and of dense attributes), and a damaged one can make HDF5 itself
+    overrun a buffer or free a wild pointer, which kills Python before any check of this module
+    runs. Raises TkasimError naming the file when the child was killed by a signal, ran out of
+    the memory it is given (GUARD_MEMORY_BYTES beyond what this process uses, plus
+    GUARD_MEMORY_PER_FILE_BYTE per byte of the file), or met an object that does not read
+    (_walk_every_object). When the child read everything (or could not open the file at all:
+    open_h5 then says why), the caller reads the file itself. A file that a writer changes
+    between the two reads is not covered."""
+    size = os.path.getsize(path)
+    read_end, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        code = 1
+        try:
+            os.close(read_end)
+            resource.setrlimit(resource.RLIMIT_CORE, (0, 0))  # the crash is the finding
+            for sig in (signal.SIGSEGV, signal.SIGBUS, signal.SIGFPE, signal.SIGILL,
+                        signal.SIGABRT):
+                signal.signal(sig, signal.SIG_DFL)
+            with open("/proc/self/statm") as statm:
+                in_use = int(statm.read().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+            limit = in_use + GUARD_MEMORY_BYTES + GUARD_MEMORY_PER_FILE_BYTE * size
+            resource.setrlimit(resource.RLIMIT_AS, (limit, limit))
+            code = 0
+            with h5py.File(path, "r") as h5:
+                _walk_every_object(h5, path)
+        except _Refusal as e:
+            os.write(write_end, str(e).encode("utf-8", errors="replace"))
+            code = GUARD_REFUSED
+        except MemoryError:
+            os.write(write_end, f"{path}: reading it needs more than "
+                                f"{GUARD_MEMORY_BYTES >> 20} MiB plus {GUARD_MEMORY_PER_FILE_BYTE}"
+                                " times its size: a size in the file is damaged or crafted"
+                                .encode())
+            code = GUARD_REFUSED
+        except BaseException:
+            code = 1
+        finally:
+            os._exit(code)  # nothing of this process's buffers or handles is flushed twice
+    os.close(write_end)
+    with os.fdopen(read_end, "rb") as pipe:
+        reason = pipe.read().decode("utf-8", errors="replace")
+    _, status = os.waitpid(pid, 0)
+    if os.WIFSIGNALED(status):
+        name = signal.Signals(os.WTERMSIG(status)).name
+        raise TkasimError(f"{path}: HDF5 could not decode the file (killed by {name} while "
+                          "reading it in a child process): the file is damaged or was not "
+                          "written by HDF5")
+    if os.WEXITSTATUS(status) == GUARD_REFUSED:
+        raise TkasimError(reason)
+
+
 def open_h5(path):
-    """Opens path read-only, or raises TkasimError with a message that names the file."""
+    """Opens path read-only, or raises TkasimError with a message that names the file. The file
+    is read once in a child process first (read_in_child_first)."""
     if not os.path.exists(path):
         raise TkasimError(f"{path}: no such file")
     if os.path.isdir(path):
         raise TkasimError(f"{path} is a directory, not a tkasim results file")
+    read_in_child_first(path)
     try:
         return h5py.File(path, "r")
     except OSError as e:
