@@ -83,7 +83,9 @@ TEST(ImplantGenerator, ZeroConformityMakesAFlatPlateau) {
   d.insert.medial.coronal_conformity = 0;
   d.insert.medial.anterior_lip_mm = 0;
   d.insert.medial.posterior_lip_mm = 0;
-  const HeightSurface* s = generateImplant(d).findSurface("insert.medial_plateau");
+  const ContactGeometry geometry = generateImplant(d);  // outlives the surface's pointer
+  const HeightSurface* s = geometry.findSurface("insert.medial_plateau");
+  ASSERT_NE(s, nullptr);
   for (double u : {-0.015, 0.0, 0.015})
     for (double v : {-0.01, 0.0, 0.01}) EXPECT_NEAR(s->calcHeight(u, v), 0.0, 1e-9);
 }
