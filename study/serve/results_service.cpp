@@ -12,6 +12,7 @@
 #include "engine/common/input_error.hpp"
 #include "study/serve/json_writer.hpp"
 #include "study/store/case_figures.hpp"
+#include "study/store/results_guard.hpp"
 
 namespace tkasim::study {
 namespace {
@@ -80,11 +81,23 @@ void appendCsvText(std::string& out, const std::string& text) {
   out += '"';
 }
 
+// The reader of a file that a child process opened first (results_guard.hpp).
+ResultsReader openInChildFirst(const std::filesystem::path& path) {
+  readInChildFirst(path, [&] { const ResultsReader probe(path); });
+  return ResultsReader(path);
+}
+
 }  // namespace
 
+template <typename Read>
+auto ResultsService::readGuardedLocked(const Read& read) {
+  readInChildFirst(path_, [&] { read(); });
+  return read();
+}
+
 ResultsService::ResultsService(std::filesystem::path file)
-    : path_(std::move(file)), reader_(path_), stamp_(stampFile(path_)) {
-  readStateLocked();  // no other thread yet
+    : path_(std::move(file)), reader_(openInChildFirst(path_)), stamp_(stampFile(path_)) {
+  readGuardedLocked([this] { readStateLocked(); });  // no other thread yet
   figures_worker_ = std::thread([this] { runFiguresWorker(); });
 }
 
@@ -139,7 +152,7 @@ void ResultsService::refreshLocked() {
   const std::optional<FileStamp> now = stampFile(path_);
   if (!now || now == stamp_) return;  // unchanged (or gone: keep what was read)
   try {
-    reader_.reopen();
+    readGuardedLocked([this] { reader_.reopen(); });
     ++openings_;
     if (!stamp_ || stamp_->device != now->device || stamp_->inode != now->inode) {
       // Another file under the same name (--overwrite): nothing read before holds.
@@ -147,7 +160,7 @@ void ResultsService::refreshLocked() {
       figures_.clear();
       scenes_.clear();
     }
-    readStateLocked();
+    readGuardedLocked([this] { readStateLocked(); });
     stamp_ = now;
     stale_ = false;
     // Figures that failed to read (the writer was between flushes) are tried again.
@@ -178,7 +191,8 @@ StoredCase ResultsService::readCompleteCaseLocked(const std::string& id, bool wi
   if (!std::binary_search(runs_.begin(), runs_.end(), id))
     throw RequestError(
         404, "case '" + id + "' has no run yet (status " + std::string(toString(row.status)) + ")");
-  std::optional<StoredCase> stored = reader_.readCase(id, with_series);
+  std::optional<StoredCase> stored =
+      readGuardedLocked([&] { return reader_.readCase(id, with_series); });
   if (!stored || !stored->complete)
     throw RequestError(404, "case '" + id + "' has no complete run (it is being written)");
   stored->record.row.index = row.index;
@@ -276,7 +290,7 @@ std::string ResultsService::getChannels(const std::string& id) {
     const std::lock_guard lock(mutex_);
     refreshLocked();
     readCompleteCaseLocked(id, false);  // 404 unless it has a complete run
-    channels = reader_.listChannels(id);
+    channels = readGuardedLocked([&] { return reader_.listChannels(id); });
   }
   if (!channels) throw RequestError(404, "case '" + id + "' has no complete run");
   JsonWriter json;
@@ -297,10 +311,11 @@ std::string ResultsService::getSeries(const std::string& id,
     refreshLocked();
     label = findRowLocked(id).label;
     readCompleteCaseLocked(id, false);
-    channels = reader_.readChannels(id, names);
+    channels = readGuardedLocked([&] { return reader_.readChannels(id, names); });
     if (!channels) {
-      const std::vector<std::string> stored =
-          reader_.listChannelNames(id).value_or(std::vector<std::string>{});
+      const std::optional<std::vector<std::string>> listed =
+          readGuardedLocked([&] { return reader_.listChannelNames(id); });
+      const std::vector<std::string> stored = listed.value_or(std::vector<std::string>{});
       for (const std::string& name : names)
         if (std::find(stored.begin(), stored.end(), name) == stored.end())
           throw RequestError(404, "case '" + id + "' has no channel '" + name + "'");
@@ -419,7 +434,7 @@ std::string ResultsService::getEvaluations() {
   {
     const std::lock_guard lock(mutex_);
     refreshLocked();
-    table = reader_.readEvaluations();
+    table = readGuardedLocked([this] { return reader_.readEvaluations(); });
   }
   if (!table) throw RequestError(404, path_.filename().string() + " is not an optimisation");
   JsonWriter json;
@@ -482,19 +497,23 @@ void ResultsService::runFiguresWorker() {
       RunResult run;
       bool read = false;
       try {
-        std::vector<std::string> names;
-        for (const std::string& name :
-             reader_.listChannelNames(id).value_or(std::vector<std::string>{}))
-          for (const std::string& wanted : listCaseFigureChannels())
-            if (name == wanted) names.push_back(name);
-        // time first: the sample count is the first channel's
-        std::stable_partition(names.begin(), names.end(),
-                              [](const std::string& n) { return n == "time"; });
-        if (const std::optional<StoredCase> stored = reader_.readCase(id, false)) {
-          run.body_weight_N = stored->record.run.body_weight_N;
-          run.channels = reader_.readChannels(id, names).value_or(std::vector<Channel>{});
-          read = true;
-        }
+        std::tie(read, run) = readGuardedLocked([&, id = id] {
+          std::vector<std::string> names;
+          for (const std::string& name :
+               reader_.listChannelNames(id).value_or(std::vector<std::string>{}))
+            for (const std::string& wanted : listCaseFigureChannels())
+              if (name == wanted) names.push_back(name);
+          // time first: the sample count is the first channel's
+          std::stable_partition(names.begin(), names.end(),
+                                [](const std::string& n) { return n == "time"; });
+          RunResult figure_channels;
+          const std::optional<StoredCase> stored = reader_.readCase(id, false);
+          if (!stored) return std::pair{false, figure_channels};
+          figure_channels.body_weight_N = stored->record.run.body_weight_N;
+          figure_channels.channels =
+              reader_.readChannels(id, names).value_or(std::vector<Channel>{});
+          return std::pair{true, figure_channels};
+        });
       } catch (const std::exception&) {
         read = false;  // the writer was between flushes: tried again after the next reopen
       }

@@ -14,6 +14,14 @@
 // Thread-safe: every read of the file is serialised by one mutex; building a 3-D scene and
 // writing JSON run outside it. Requests name cases and channels, which are looked up in the
 // file's tables and links: a name that is not there is a NotFound, never a path.
+//
+// A file from anyone (issue 19): every read of the file (the opening, each reopening, each
+// request's read and each case of the figures worker) runs first in a forked child process, as
+// export-vtk's and --resume's first read does (study/store/results_guard.hpp), and then here,
+// on the same HDF5 state: a read that kills the child (HDF5 1.10 decoding a damaged structure
+// it has no checksum for) is an InputError naming the file, which the constructor throws and a
+// request answers with status 500, instead of a crash of the server. Forking is safe because
+// the mutex is held: no other thread of the server is inside HDF5 then.
 #pragma once
 
 #include <condition_variable>
@@ -100,6 +108,9 @@ class ResultsService {
   };
 
   static std::optional<FileStamp> stampFile(const std::filesystem::path& path);
+  // Under mutex_: read() in a forked child first, then here; returns what it returns here.
+  template <typename Read>
+  auto readGuardedLocked(const Read& read);
   // Under mutex_: reopens and rereads the table when the file changed.
   void refreshLocked();
   void readStateLocked();

@@ -1,21 +1,25 @@
 #!/usr/bin/python3
 """Results files that tkasim did not write (issue 19 item 1): a corpus of crafted and damaged
-copies of a real study file goes through `tkasim export-vtk`, `tkasim study --resume` and the
-Python reader (scripts/tkasim_results.py). Each must end with exit code 0, 1 or 2 and a message,
-never a signal, a hang or a huge allocation; a crafted file (an object of the wrong shape, type
-or size) must be refused with exit code 2 and a message that names the object.
+copies of a real study file goes through `tkasim export-vtk`, `tkasim study --resume`,
+`tkasim serve` (every API request the page makes) and the Python reader
+(scripts/tkasim_results.py). Each must end with exit code 0, 1 or 2 and a message, never a
+signal, a hang or a huge allocation; a crafted file (an object of the wrong shape, type or size)
+must be refused with exit code 2 (serve: at its start, or with status 500 to a request) and a
+message that names the object.
 
 The crafted and truncated files also go through the results-file fuzz target
 (tests/fuzz/results_file_fuzz.cpp, in process: readResultsFile with series) when it is given.
 
-Bit-flipped copies (TKASIM_FLIPS, default 60, fixed seed): tkasim must end cleanly on every
-one; the only crash accepted is the known HDF5 finding of the Python reader (KNOWN_HDF5_FINDING
-below). The table printed at the end counts the outcomes per tool.
+Bit-flipped copies (TKASIM_FLIPS, default 60, fixed seed): every tool must end cleanly on every
+one; no crash is accepted (each reader reads a file first in a child process), except, under the
+sanitizer build, a sanitizer's report from inside HDF5 (see sanitizer_report). The table printed
+at the end counts the outcomes per tool.
 
 Usage: crafted_results_test.py TKASIM SCRATCH_FOLDER [RESULTS_FILE_CORPUS]
 """
 
 import collections
+import json
 import os
 import random
 import re
@@ -25,6 +29,9 @@ import signal
 import subprocess
 import sys
 import time
+import urllib.error
+import urllib.parse
+import urllib.request
 
 import h5py
 import numpy as np
@@ -88,20 +95,22 @@ def run(args, cwd):
     return code, text, usage.ru_maxrss
 
 
-# The one known HDF5 finding (issue 19), the only crash the test accepts: h5py (the Python
-# reader) on a bit-flipped file. HDF5 1.10 writes two structures without checksums even in the
-# 1.8 file format tkasim uses: the global heap (variable-length strings: H5HG_read copies an
+# No crash is accepted from any tool. HDF5 1.10 writes two structures without checksums even in
+# the 1.8 file format tkasim uses: the global heap (variable-length strings: H5HG_read copies an
 # object a damaged collection no longer has) and the direct blocks of a dense group's fractal
-# heap (link names: "free(): invalid pointer" inside H5Literate, seen on flipped_0 with seed
-# 19). A flipped size field there also makes HDF5 allocate gigabytes. tkasim itself reads a
-# file first in a child process (study/store/results_guard.hpp), so export-vtk and --resume
-# must never crash, hang or grow: any of that is a failure.
-KNOWN_HDF5_FINDING = "python reader"
+# heap (link names: "free(): invalid pointer" inside H5Literate). A flipped bit there crashes
+# HDF5 itself (12 of 100 flipped copies crashed h5py before its reader was guarded), so every
+# reader reads a file first in a child process and refuses it when that child dies:
+# study/store/results_guard.hpp (export-vtk, --resume; `tkasim serve` for every read) and
+# read_in_child_first in scripts/tkasim_results.py.
 
 
 # Under the sanitizer build (scripts/test --sanitize) a report is a failure, unless the frame
-# that made it is inside HDF5 on a flipped file (the known finding above, reported instead of
-# crashing: AddressSanitizer checks HDF5's memcpy and free without HDF5 being instrumented).
+# that made it is inside HDF5 on a flipped file: that is HDF5's own overrun above, which
+# AddressSanitizer reports (it checks HDF5's memcpy and free without HDF5 being instrumented)
+# before it could crash; a report ends the child with exit code 1, not a signal, so the guard
+# lets the reader go on and the reader reports it again (results_guard.hpp: a finding is never
+# taken for a damaged file). Only this kind is listed as known.
 FRAME = re.compile(r"^\s*#\d+ 0x[0-9a-f]+ in (\S+) \(([^)+]*)")
 SANITIZER_FRAMES = ("__asan", "__interceptor", "__sanitizer", "__ubsan", "memcpy", "memmove",
                     "memset", "free", "malloc", "realloc", "calloc", "strlen")
@@ -122,7 +131,7 @@ def sanitizer_report(err):
 def check(name, tool, outcome, expect_refusal, names):
     code, err, rss = outcome
     where = f"{name} / {tool}"
-    known = name.startswith("flipped") and tool == KNOWN_HDF5_FINDING
+    known = False
     report = sanitizer_report(err) if code != "hung" else ""
     if report == "hdf5" and name.startswith("flipped"):
         hdf5_crashes.append(f"{where}: a sanitizer's report inside HDF5")
@@ -151,7 +160,76 @@ def check(name, tool, outcome, expect_refusal, names):
               "hung" if code == "hung" else "signal" if code < 0 else f"exit {code}")] += 1
 
 
-def try_all(name, path, expect_refusal=False, names=(), tools=("export-vtk", "resume", "python")):
+def get(url):
+    """(HTTP status, body text) of a GET; (0, reason) when no answer came."""
+    try:
+        with urllib.request.urlopen(url, timeout=TIME_LIMIT_S) as answer:
+            return answer.status, answer.read().decode("utf-8", errors="replace")
+    except urllib.error.HTTPError as e:
+        return e.code, e.read().decode("utf-8", errors="replace")
+    except (urllib.error.URLError, OSError) as e:
+        return 0, str(e)
+
+
+def serve(path, cwd):
+    """`tkasim serve` on the file, asked what the page asks: the file, the cases, and for every
+    case its channels, all its series, its 3-D scene, its model and its CSV; then the
+    evaluations, and SIGTERM. (exit code, text, max RSS in KiB) as run() gives them, where the
+    text is stderr and every answer of status 500 (a read the server refused), and the exit
+    code is 2 when a request was refused that way (or the server's own code when it refused the
+    file at its start), -signal when it died, "hung" when it did not answer in time."""
+    env = dict(os.environ, HDF5_USE_FILE_LOCKING="FALSE")
+    start = time.monotonic()
+    with open(os.path.join(cwd, "err.txt"), "w+") as err:
+        process = subprocess.Popen([TKASIM, "serve", path, "--port", "0"], cwd=cwd,
+                                   stdout=subprocess.PIPE, stderr=err, env=env, text=True)
+        url = None
+        for line in process.stdout:  # ends when the server exits
+            match = re.match(r"serving (http://\S+) ", line)
+            if match:
+                url = match.group(1).rstrip("/")
+                break
+        refusals = []
+        if url:
+            def ask(request):
+                status, body = get(url + request)
+                if status == 500 or status == 0:
+                    refusals.append(f"GET {request}: {status} {body}")
+                return status, body
+            status, body = ask("/api/file")
+            status, body = ask("/api/cases")
+            ids = [c["id"] for c in json.loads(body)["cases"]] if status == 200 else []
+            for case in ids:
+                base = "/api/cases/" + urllib.parse.quote(case, safe="")
+                status, body = ask(base + "/channels")
+                names = [c["name"] for c in json.loads(body)] if status == 200 else []
+                if names:
+                    ask(base + "/series?" + urllib.parse.urlencode(
+                        [("channel", n) for n in names[:256]]))
+                for what in ("/scene?frames=2", "/model", "/csv"):
+                    ask(base + what)
+            ask("/api/evaluations")
+            os.kill(process.pid, signal.SIGTERM)  # not reaped yet (a zombie at worst): still ours
+        while True:
+            pid, status, usage = os.wait4(process.pid, os.WNOHANG)
+            if pid:
+                break
+            if time.monotonic() - start > TIME_LIMIT_S:
+                os.kill(process.pid, signal.SIGKILL)
+                pid, status, usage = os.wait4(process.pid, 0)
+                return "hung", "", usage.ru_maxrss
+            time.sleep(0.01)
+        process.stdout.close()
+        err.seek(0)
+        text = err.read()
+    code = os.waitstatus_to_exitcode(status)
+    if code == 0 and refusals:
+        code = 2
+    return code, text + "\n".join(refusals), usage.ru_maxrss
+
+
+def try_all(name, path, expect_refusal=False, names=(),
+            tools=("export-vtk", "resume", "serve", "python")):
     folder = os.path.dirname(path)
     if "export-vtk" in tools:
         out = os.path.join(folder, "vtk")
@@ -166,6 +244,8 @@ def try_all(name, path, expect_refusal=False, names=(), tools=("export-vtk", "re
                                            "-o", copy, "--resume", "--threads", "1"], folder),
               expect_refusal, names)
         os.remove(copy)
+    if "serve" in tools:
+        check(name, "serve", serve(path, folder), expect_refusal, names)
     if "python" in tools:
         check(name, "python reader", run(["/usr/bin/python3", "-c", READER, SCRIPTS, path],
                                          folder), expect_refusal, names)
@@ -217,6 +297,9 @@ def main():
         code, err, _ = run(args, folder)
         if code != 0:
             failures.append(f"valid / {tool}: exit {code}: {err}")
+    code, err, _ = serve("valid.h5", folder)
+    if code != 0:
+        failures.append(f"valid / serve: exit {code}: {err}")
     # tkasim writes HDF5's 1.8 format (superblock version 2: checksummed metadata), which h5ls
     # reads; a file in the earliest format (what tkasim wrote before) still reads and resumes.
     old = os.path.join(folder, "earliest.h5")
@@ -280,7 +363,7 @@ def main():
         path = crafted(name, valid, edit)
         # study --resume reads /cases and the run groups' attributes and texts, not the series;
         # the Python reader reads no provenance and no model text
-        tools = ["export-vtk", "resume", "python"]
+        tools = ["export-vtk", "resume", "serve", "python"]
         if name.startswith(("series", "unit")):
             tools.remove("resume")
         if name.startswith(("provenance", "model_toml")):
@@ -321,7 +404,7 @@ def main():
     for (tool, kind, outcome), count in sorted(outcomes.items()):
         print(f"{tool:16} {kind:8} {outcome:8} {count}")
     for crash in hdf5_crashes:
-        print("KNOWN HDF5 FINDING (h5py, issue 19)  " + crash)
+        print("KNOWN HDF5 FINDING (a sanitizer's report inside HDF5)  " + crash)
     for failure in failures:
         print("FAIL  " + failure)
     print(f"{len(failures)} failures")
