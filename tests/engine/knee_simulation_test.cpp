@@ -9,6 +9,7 @@
 
 #include "engine/model/model_config.hpp"
 #include "engine/sim/initial_pose.hpp"
+#include "tests/support/passive_flexion.hpp"
 #include "tests/support/run_series.hpp"
 
 namespace tkasim {
@@ -89,12 +90,7 @@ TEST(KneeSimulation, RisesCompleteWithTheDefaults) {
 // end flexion; once the target stops (zero desired speed), the servo's torque is its static
 // law, K (theta_d - theta) - C theta', with theta' the flexion's rate from the samples.
 TEST(KneeSimulation, PassiveFlexionFollowsItsServoWithTheTibiaHeld) {
-  ModelConfig c = defaultModelConfig();
-  c.activity.kind = "passive_flexion";
-  c.activity.start_pose = "seated";
-  c.activity.start_flexion_deg = 0;
-  c.activity.end_flexion_deg = 60;
-  c.activity.duration_s = 1;
+  ModelConfig c = test::passiveFlexion(60, 1);
   c.activity.settle_s = 0.2;
   const RunResult r = simulate(c);
   ASSERT_EQ(r.status, RunStatus::Completed) << r.message;

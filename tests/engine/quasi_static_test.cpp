@@ -15,6 +15,7 @@
 #include "engine/sim/output_channels.hpp"
 #include "engine/sim/quasi_static.hpp"
 #include "engine/statics/newton_solver.hpp"
+#include "tests/support/passive_flexion.hpp"
 #include "tests/support/run_series.hpp"
 
 namespace tkasim {
@@ -226,12 +227,7 @@ TEST(QuasiStatic, PassiveFlexionBalancesTheServoAndAgreesWithASlowDynamicOne) {
   // peak, over 10-89 deg (the servo's lag, moment / K, keeps the dynamic run a few hundredths of
   // a degree short of 90), against a 20 s dynamic passive flexion with the quasi-static solver's
   // physics (friction off; the muscles' drive is constant in a passive flexion).
-  ModelConfig dynamic = defaultModelConfig();
-  dynamic.activity.kind = "passive_flexion";
-  dynamic.activity.start_pose = "seated";
-  dynamic.activity.start_flexion_deg = 0;
-  dynamic.activity.end_flexion_deg = 90;
-  dynamic.activity.duration_s = 20;
+  ModelConfig dynamic = test::passiveFlexion(90, 20);
   dynamic.output.sample_rate_Hz = 20;
   ModelConfig statics = quasiStatic(dynamic);
   for (auto& [name, pair] : dynamic.contact) pair.friction = 0;
