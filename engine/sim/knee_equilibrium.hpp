@@ -48,13 +48,21 @@ class KneeEquilibrium : public EquilibriumSystem {
   // The quadriceps force stays at or above 1 N: a slack muscle applies nothing (muscle.hpp),
   // and the residual would not depend on it (the servo torque has no bound).
   double calcLowerBound(int i) const override;
-  // Forward differences (equilibrium_system.hpp) but for the quadriceps force's column: the
-  // residual depends on it through the muscle stage alone (contact, ligaments and the external
-  // loads do not see the drive), so that column is the muscle stage's wrenches at F_q + h and F_q
-  // differenced (the same column as a full evaluation, at the cost of two muscle stages instead
-  // of every stage).
+  // By stages (as knee_jacobian.hpp for the dynamic run): the contact wrenches' derivative
+  // analytic, calcContactPairJacobian per active pair (contact_pair_jacobian.hpp) on the bodies'
+  // pose derivatives dX_b/dx (analytic: femur from (p_TF, a, r), patella from the femur's and
+  // (p_FP, w) through the left Jacobian of exp, the insert's turn about the pivot axis), mapped
+  // linearly into R at x's poses; everything else (ligaments, muscles with the drive, hip and
+  // gravity, the COM lever arms of R) by forward differences of R with the contact wrenches held
+  // at their values at x (steps calcStepSize(i)): J = dR/dx|_W + dR/dW dW/dx. No full evaluation
+  // of the stages; the contact's part is exact off the points entering or leaving contact.
   bool calcJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
                     Eigen::MatrixXd& jacobian) override;
+  // Its finite-difference counterpart (the previous Jacobian, for the tests and the benchmark's
+  // comparison): forward differences of R, the drive's column from the muscle stage alone.
+  bool calcDifferenceJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
+                              Eigen::MatrixXd& jacobian);
+  long calcJacobianResidualEvaluations() const override { return 0; }
 
   // The unknowns of the state y (knee_state.hpp) with the flexion drive d, at the current
   // flexion (R_FP,ref becomes the patella's orientation in F, w = 0).
@@ -80,10 +88,20 @@ class KneeEquilibrium : public EquilibriumSystem {
   const KneeData& data() const { return data_; }
 
  private:
+  // Stage 1 at x with the drive's controls into data (wrenches cleared).
+  void setPose(const Eigen::VectorXd& x, KneeData& data) const;
+  // R of data's wrenches at its poses.
+  void calcResidualOf(const KneeData& data, Eigen::VectorXd& r) const;
+  // R at x with the contact wrenches held at `contact` (stages 3-5 only).
+  bool calcResidualWithContact(const Eigen::VectorXd& x,
+                               const std::array<BodyWrench, kBodyCount>& contact,
+                               Eigen::VectorXd& r);
+
   const KneeModel& model_;
   const KneeCalibration& calibration_;
   KneeData data_;
-  KneeData muscleData_;  // the quadriceps column's muscle-stage evaluations
+  KneeData muscleData_;   // scratch: the Jacobian's reduced evaluations
+  KneeData contactData_;  // scratch: the Jacobian's contact stage at x
   double t_ = 0, flexion_ = 0;
   BodyMotion tibia_;
   Mat3 R_FP_ref_ = Mat3::Identity();

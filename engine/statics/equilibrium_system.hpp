@@ -30,6 +30,9 @@ class EquilibriumSystem {
   // dR/dx at x, where residual = R(x). Returns false when a column cannot be evaluated.
   virtual bool calcJacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& residual,
                             Eigen::MatrixXd& jacobian);
+  // Full residual evaluations one calcJacobian costs (the solver's count): n for the forward
+  // differences; a system with analytic blocks returns what its own evaluations cost.
+  virtual long calcJacobianResidualEvaluations() const { return size(); }
 };
 
 // Forward-difference Jacobian of `system` at x (residual = R(x)): n more residual evaluations.

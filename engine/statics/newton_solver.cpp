@@ -1,6 +1,6 @@
 #include "engine/statics/newton_solver.hpp"
 
-#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 #include <chrono>
 #include <cmath>
@@ -71,13 +71,14 @@ bool NewtonSolver::calcBoundedStep(const EquilibriumSystem& system, const Eigen:
   for (int i = 0; i < n; ++i)
     if (!std::isfinite(scale(i))) scale(i) = 1;
   const Eigen::MatrixXd A = jacobian_ * scale.asDiagonal();
-  const Eigen::MatrixXd AtA = A.transpose() * A;
-  const Eigen::VectorXd g = -A.transpose() * r;
-  double lambda = 1e-14 * AtA.diagonal().maxCoeff();
+  // A^T A = V diag(s) V^T once, then each lambda's step is V diag(1 / (s + lambda)) V^T g (no
+  // factorisation per lambda).
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(A.transpose() * A);
+  const Eigen::VectorXd s = eigen.eigenvalues().cwiseMax(0.0);
+  const Eigen::VectorXd Vg = eigen.eigenvectors().transpose() * (-A.transpose() * r);
+  double lambda = 1e-14 * (A.transpose() * A).diagonal().maxCoeff();
   for (int k = 0; k < 40 && lambda > 0; ++k, lambda *= 4) {
-    Eigen::MatrixXd M = AtA;
-    M.diagonal().array() += lambda;
-    d = scale.cwiseProduct(M.ldlt().solve(g));
+    d = scale.cwiseProduct(eigen.eigenvectors() * (Vg.array() / (s.array() + lambda)).matrix());
     if (d.allFinite() && within(d)) return true;
   }
   return false;
@@ -96,8 +97,10 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
     return out;
   }
   bool needFresh = !has_jacobian_ || !options_.reuse_jacobian;
-  double radius = 1;  // the trust region: radius * calcStepLimit(i) per unknown
-  int updates = 0;    // Broyden updates of the kept Jacobian in this solve since it was fresh
+  // The trust region, radius * calcStepLimit(i) per unknown: from the last converged solve's
+  // (continued along a path like the Jacobian), at least 1.
+  double radius = std::max(1.0, kept_radius_);
+  int updates = 0;  // Broyden updates of the kept Jacobian in this solve since it was fresh
   // The kept Jacobian was computed at this x (not Broyden-updated since): recomputing it after a
   // rejected step would give the same matrix.
   bool fresh = false;
@@ -105,6 +108,7 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
     out.residual_norm = r.cwiseAbs().maxCoeff();
     if (out.residual_norm <= options_.tolerance) {
       out.converged = true;
+      kept_radius_ = radius;
       return out;
     }
     if (out.iterations >= options_.max_iterations) {
@@ -116,7 +120,7 @@ NewtonResult NewtonSolver::solve(EquilibriumSystem& system, Eigen::VectorXd& x) 
       const bool ok = system.calcJacobian(x, r, jacobian_);
       jacobian_seconds_ += std::chrono::duration<double>(Clock::now() - start).count();
       ++out.jacobian_evaluations;
-      out.residual_evaluations += n;  // a finite-difference Jacobian's cost (an upper bound)
+      out.residual_evaluations += system.calcJacobianResidualEvaluations();
       if (!ok) {
         has_jacobian_ = false;
         out.message = "the Jacobian cannot be evaluated";

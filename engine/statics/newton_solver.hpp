@@ -1,11 +1,14 @@
 // Newton's method in a trust region for an equilibrium R(x) = 0 (equilibrium_system.hpp),
 // continued from one solve to the next (a path of equilibria). With f = 1/2 |R|^2 and the region
-// |d_i| <= rho * limit_i (limit_i = calcStepLimit(i), rho the region's radius, 1 at the start):
+// |d_i| <= rho * limit_i (limit_i = calcStepLimit(i) and max(|R|, 1) / |J(:, i)|, rho the region's
+// radius: the last converged solve's, at least 1, so that a path does not shrink it back to 1 at
+// every pose; forgetJacobian resets it to 1):
 //   d = the Newton step, J d = -R(x), when it lies in the region; otherwise the
 //   Levenberg-Marquardt step in the unknowns scaled by their limits,
 //     (A^T A + lambda I) u = -A^T R,   A = J diag(rho limit),   d = diag(rho limit) u,
 //   with the smallest lambda = 4^k 1e-14 max(diag A^T A) that keeps d in the region (a soft
-//   direction of J, such as a patella's spin, is damped instead of shortening the whole step). then
+//   direction of J, such as a patella's spin, is damped instead of shortening the whole step;
+//   A^T A's eigendecomposition once per step gives every lambda's d without a factorisation). then
 //   each x_i + d_i is kept at or above the unknown's lower bound (calcLowerBound); ratio = (f(x) -
 //   f(x + d)) / (f(x) - 1/2 |R + J d|^2): below 1/4 the radius shrinks by 4; above 3/4 with d on
 //   the boundary it doubles; the step is taken when f decreases.
@@ -43,7 +46,7 @@ struct NewtonResult {
   bool converged = false;
   int iterations = 0;             // Newton steps taken
   double residual_norm = 0;       // max_i |R_i| at the returned x
-  long residual_evaluations = 0;  // including those of finite-difference Jacobians
+  long residual_evaluations = 0;  // with the Jacobians' (calcJacobianResidualEvaluations)
   int jacobian_evaluations = 0;
   std::string message;  // why it stopped, when not converged
 };
@@ -54,8 +57,11 @@ class NewtonSolver {
   // Solves system from x (the start, e.g. the previous equilibrium of a path); x holds the last
   // accepted iterate on return, converged or not.
   NewtonResult solve(EquilibriumSystem& system, Eigen::VectorXd& x);
-  // Drops the kept Jacobian (when the system's unknowns change).
-  void forgetJacobian() { has_jacobian_ = false; }
+  // Drops the kept Jacobian and trust region (when the system's unknowns change, or to retry).
+  void forgetJacobian() {
+    has_jacobian_ = false;
+    kept_radius_ = 1;
+  }
   double getJacobianSeconds() const { return jacobian_seconds_; }  // wall time in calcJacobian
   const NewtonOptions& options() const { return options_; }
 
@@ -67,6 +73,7 @@ class NewtonSolver {
   NewtonOptions options_;
   Eigen::MatrixXd jacobian_;
   bool has_jacobian_ = false;
+  double kept_radius_ = 1;  // the trust region's radius at the last convergence
   double jacobian_seconds_ = 0;
 };
 

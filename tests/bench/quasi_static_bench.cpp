@@ -12,6 +12,8 @@
 #include <numeric>
 #include <string>
 
+#include "engine/sim/initial_pose.hpp"
+#include "engine/sim/knee_equilibrium.hpp"
 #include "engine/sim/simulate.hpp"
 
 namespace tkasim {
@@ -28,6 +30,7 @@ void runQuasiStatic(benchmark::State& state, ModelConfig config) {
   }
   const Channel* iterations = result.findChannel("newton_iterations");
   state.counters["poses"] = static_cast<double>(result.sampleCount());
+  state.counters["start_iterations"] = iterations ? iterations->values.front() : 0;
   state.counters["newton_iterations"] =
       iterations ? std::accumulate(iterations->values.begin(), iterations->values.end(), 0.0) : 0;
   state.counters["residual_evals"] = static_cast<double>(result.stats.rhs_evaluations);
@@ -44,8 +47,58 @@ void BM_QuasiStaticBendDm(benchmark::State& s) {
   runQuasiStatic(s, loadModelFile(std::string(TKASIM_SOURCE_DIR) + "/studies/models/dm_cr.toml"));
 }
 
+// The default design's equilibrium (knee_equilibrium.hpp) at its seated start pose (5 deg).
+struct SeatedEquilibrium {
+  ModelConfig config = [] {
+    ModelConfig c = defaultModelConfig();
+    c.activity.start_flexion_deg = 5;
+    return c;
+  }();
+  KneeModel model = KneeModel::build(config);
+  Activity activity{config.activity, model.ankle_T};
+  KneeSystem system{model, activity};
+  InitialPose pose = findInitialPose(system);
+  KneeEquilibrium eq{model, system.calibration()};
+  Eigen::VectorXd x, r;
+  SeatedEquilibrium() {
+    eq.setFlexion(0, activity.calcTarget(0).angle, activity.calcTibiaMotion(0));
+    x = eq.calcUnknowns(pose.y, eq.calcSeatedDrive(pose.y));
+    eq.calcResidual(x, r);
+  }
+};
+
+// One equilibrium Jacobian there: by stages (analytic contact) or by forward differences.
+void runJacobian(benchmark::State& state, bool analytic) {
+  SeatedEquilibrium s;
+  Eigen::MatrixXd J;
+  for (auto _ : state) {
+    const bool ok =
+        analytic ? s.eq.calcJacobian(s.x, s.r, J) : s.eq.calcDifferenceJacobian(s.x, s.r, J);
+    benchmark::DoNotOptimize(ok);
+    benchmark::DoNotOptimize(J.data());
+  }
+}
+
+void BM_EquilibriumJacobianByStages(benchmark::State& s) {
+  runJacobian(s, true);
+}
+void BM_EquilibriumJacobianByDifferences(benchmark::State& s) {
+  runJacobian(s, false);
+}
+// One residual evaluation there (every stage).
+void BM_EquilibriumResidual(benchmark::State& state) {
+  SeatedEquilibrium s;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(s.eq.calcResidual(s.x, s.r));
+    benchmark::DoNotOptimize(s.r.data());
+  }
+}
+
 }  // namespace
 }  // namespace tkasim
 
 BENCHMARK(tkasim::BM_QuasiStaticBendDefault)->Unit(benchmark::kMillisecond);
 BENCHMARK(tkasim::BM_QuasiStaticBendDm)->Unit(benchmark::kMillisecond);
+BENCHMARK(tkasim::BM_EquilibriumJacobianByStages)->Unit(benchmark::kMicrosecond);
+BENCHMARK(tkasim::BM_EquilibriumJacobianByDifferences)->Unit(benchmark::kMicrosecond);
+BENCHMARK(tkasim::BM_EquilibriumResidual)->Unit(benchmark::kMicrosecond);

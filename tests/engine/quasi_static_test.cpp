@@ -1,7 +1,7 @@
 // The quasi-static solver (engine/sim/quasi_static.hpp, knee_equilibrium.hpp) on the default
 // design: a deep knee bend solved pose by pose completes with every channel of a dynamic run
-// plus the Newton counts, each pose balanced to the tolerance at exactly its flexion; the knee's
-// finite-difference Jacobian against central differences; friction off (the same equilibria
+// plus the Newton counts, each pose balanced to the tolerance at exactly its flexion (the knee's
+// Jacobian: knee_equilibrium_jacobian_test.cpp); friction off (the same equilibria
 // for any friction coefficient); statuses (not converged, input rejected) instead of crashes.
 #include <gtest/gtest.h>
 
@@ -61,66 +61,6 @@ TEST(QuasiStatic, DeepKneeBendBalancesEveryPoseAtItsFlexion) {
   const auto& quad = series(run, "quadriceps_force");
   EXPECT_GT(quad.back(), 3 * quad[10]);
   for (double f : series(run, "force_tf_total")) EXPECT_GT(f, 0.5 * run.body_weight_N);
-}
-
-// The knee's equilibrium of the default model at a flexion, solved.
-struct SolvedPose {
-  KneeModel model = KneeModel::build(defaultModelConfig());
-  Activity activity{defaultModelConfig().activity, model.ankle_T};
-  KneeSystem system{model, activity};
-  InitialPose pose = findInitialPose(system);
-  KneeEquilibrium equilibrium{model, system.calibration()};
-  Eigen::VectorXd x;
-
-  explicit SolvedPose(double flexion_deg) {
-    equilibrium.setVmShare(model.vm_share_initial);
-    equilibrium.setFlexion(0, activity.calcTarget(0).angle, activity.calcTibiaMotion(0));
-    x = equilibrium.calcUnknowns(pose.y, equilibrium.calcSeatedDrive(pose.y));
-    NewtonOptions options;
-    options.tolerance = 1e-6;
-    options.max_iterations = 1000;
-    NewtonSolver newton(options);
-    // continue to the asked flexion in 1 deg steps (the tibia held where it starts)
-    const double start = units::radToDeg(activity.calcTarget(0).angle);
-    for (double f = start;; f = std::min(flexion_deg, f + 1)) {
-      equilibrium.setFlexion(0, f * units::kDeg, activity.calcTibiaMotion(0));
-      const NewtonResult r = newton.solve(equilibrium, x);
-      if (!r.converged)
-        throw std::runtime_error("no equilibrium at " + std::to_string(f) + " deg: " + r.message +
-                                 ", residual " + std::to_string(r.residual_norm) + " N");
-      equilibrium.rebase(x);
-      if (f >= flexion_deg) break;
-    }
-  }
-};
-
-TEST(QuasiStatic, KneeJacobianAgreesWithCentralDifferences) {
-  // (With the tibia held at its start, the continuation finds no equilibrium beyond ~50 deg since
-  // the squat's boundary conditions of issue 11: the Jacobian is checked at 5 and 40 deg.)
-  for (double flexion : {5.0, 40.0}) {
-    SolvedPose solved(flexion);
-    KneeEquilibrium& eq = solved.equilibrium;
-    const Eigen::VectorXd& x = solved.x;
-    Eigen::VectorXd r;
-    ASSERT_TRUE(eq.calcResidual(x, r));
-    Eigen::MatrixXd forward;
-    ASSERT_TRUE(eq.calcJacobian(x, r, forward));
-    const int n = eq.size();
-    for (int i = 0; i < n; ++i) {
-      const double h = 10 * eq.calcStepSize(i);
-      Eigen::VectorXd xp = x, xm = x, rp, rm;
-      xp(i) += h;
-      xm(i) -= h;
-      ASSERT_TRUE(eq.calcResidual(xp, rp));
-      ASSERT_TRUE(eq.calcResidual(xm, rm));
-      const Eigen::VectorXd central = (rp - rm) / (2 * h);
-      // Penalty contact is smooth but for points entering or leaving contact: 2 % per column.
-      EXPECT_LE((forward.col(i) - central).norm(), 0.02 * central.norm() + 1e-6)
-          << "column " << i << " at " << flexion << " deg";
-    }
-    // The Jacobian is not singular: every unknown is held by some residual.
-    EXPECT_GT(forward.colPivHouseholderQr().rank(), n - 1) << flexion;
-  }
 }
 
 TEST(QuasiStatic, FrictionDoesNotChangeTheEquilibria) {

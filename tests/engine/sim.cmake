@@ -21,3 +21,7 @@ tkasim_add_test(quasi_static_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/quasi_static
 # the knee's Jacobian by stages (engine/sim/knee_jacobian.hpp), on default and DM bends
 tkasim_add_test(knee_jacobian_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/knee_jacobian_test.cpp
                 LIBS tkasim_engine)
+# the quasi-static equilibrium's Jacobian by stages (engine/sim/knee_equilibrium.hpp)
+tkasim_add_test(knee_equilibrium_jacobian_test
+                SOURCES ${CMAKE_CURRENT_LIST_DIR}/knee_equilibrium_jacobian_test.cpp
+                LIBS tkasim_engine)
