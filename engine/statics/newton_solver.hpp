@@ -2,7 +2,7 @@
 // continued from one solve to the next (a path of equilibria). With f = 1/2 |R|^2 and the region
 // |d_i| <= rho * limit_i (limit_i = calcStepLimit(i) and max(|R|, 1) / |J(:, i)|, rho the region's
 // radius: the last converged solve's, at least 1, so that a path does not shrink it back to 1 at
-// every pose; forgetJacobian resets it to 1):
+// every pose):
 //   d = the Newton step, J d = -R(x), when it lies in the region; otherwise the
 //   Levenberg-Marquardt step in the unknowns scaled by their limits,
 //     (A^T A + lambda I) u = -A^T R,   A = J diag(rho limit),   d = diag(rho limit) u,
@@ -57,11 +57,8 @@ class NewtonSolver {
   // Solves system from x (the start, e.g. the previous equilibrium of a path); x holds the last
   // accepted iterate on return, converged or not.
   NewtonResult solve(EquilibriumSystem& system, Eigen::VectorXd& x);
-  // Drops the kept Jacobian and trust region (when the system's unknowns change, or to retry).
-  void forgetJacobian() {
-    has_jacobian_ = false;
-    kept_radius_ = 1;
-  }
+  // Drops the kept Jacobian (when the system's unknowns change, or to retry with a fresh one).
+  void forgetJacobian() { has_jacobian_ = false; }
   double getJacobianSeconds() const { return jacobian_seconds_; }  // wall time in calcJacobian
   const NewtonOptions& options() const { return options_; }
 

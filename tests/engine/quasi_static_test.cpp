@@ -122,20 +122,22 @@ double valueAtFlexion(const RunResult& run, const std::string& name, double flex
 
 TEST(QuasiStatic, DmAgreesWithASlowDynamicBendOfTheSamePhysics) {
   // Bands (issue 13, stated before the comparison): condyle AP 0.5 mm, rotations 0.5 deg, TF and
-  // PF forces 5 % of their peak, over 10-70 deg (the DM quasi-static bend stops not_converged at
-  // 74 deg). The dynamic bend is 30 s long and has the quasi-static solver's physics: friction
-  // off (zero at rest) and the VM share held at its initial value (the VM/VL drift controller has
-  // no static counterpart, quasi_static.hpp). With them on (friction 0.04, the drift to a share
-  // of 0.22) the figures are: medial AP 0.50 mm, patellar spin 5.1 deg.
+  // PF forces 5 % of their peak, over 10-120 deg (issue 13's range; until the trust region was
+  // carried along the path, newton_solver.hpp, the DM bend stopped not_converged at 74 deg and
+  // this test ran to 70). The dynamic bend is 30 s long and has the quasi-static solver's
+  // physics: friction off (zero at rest) and the VM share held at its initial value (the VM/VL
+  // drift controller has no static counterpart, quasi_static.hpp). With them on (friction 0.04,
+  // the drift to a share of 0.22) the figures to 70 deg were: medial AP 0.50 mm, patellar spin
+  // 5.1 deg.
   const ModelConfig dm = loadModelFile(kSourceDir + "/studies/models/dm_cr.toml");
   ModelConfig dynamic = dm;
-  dynamic.activity.end_flexion_deg = 70;
+  dynamic.activity.end_flexion_deg = 120;
   dynamic.activity.duration_s = 30;
   dynamic.output.sample_rate_Hz = 20;
   dynamic.controller.vm_share_gain_per_mm_s = 0;
   for (auto& [name, pair] : dynamic.contact) pair.friction = 0;
   ModelConfig statics = quasiStatic(dm);
-  statics.activity.end_flexion_deg = 70;
+  statics.activity.end_flexion_deg = 120;
   const RunResult d = simulate(dynamic), q = simulate(statics);
   ASSERT_EQ(d.status, RunStatus::Completed) << d.message;
   ASSERT_EQ(q.status, RunStatus::Completed) << q.message;
