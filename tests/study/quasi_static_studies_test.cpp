@@ -3,11 +3,12 @@
 // in its [activity] table, or an axis on activity.solver; `tkasim run --solver quasi-static`
 // for one model), its first and last case (the ends of its axes) simulated. A case the engine
 // rejects, or one that does not complete, fails the test with its status and message.
-// The DM model's quasi-static bend stops not_converged at 74 deg (1.6 mm clouds) and at 111 deg
-// (0.78 mm clouds), its passive flexions at 75 deg (68 deg with one bundle per fibre; issue 13,
-// open: a near-singular ML direction of femur and patella, engine/MODEL.md 8a): the DM studies'
-// cases (dm_*) run to 70 deg here (60 with one bundle per fibre), so that a regression before
-// that still fails.
+// The DM model's quasi-static deep knee bends run their whole range (to 120 deg, at 1.6 and
+// 0.78 mm clouds) since the trust region is carried along the path (engine/statics/
+// newton_solver.hpp); its passive flexions still stop not_converged at 75-81 deg, depending on
+// the path's samples (68 deg with one bundle per fibre; issue 13, open: the near-singular ML
+// direction of femur and patella, engine/MODEL.md 8a): those run to 70 and 60 deg here, so that a
+// regression before that fails.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -37,8 +38,8 @@ TEST(QuasiStaticStudiesTest, EveryShippedStudyRunsQuasiStatically) {
     for (const ResolvedCase* c : {&study.cases.front(), &study.cases.back()}) {
       ASSERT_TRUE(c->config) << c->spec.id << ": " << c->rejection;
       ModelConfig config = *c->config;
-      if (name.rfind("dm_", 0) == 0)
-        config.activity.end_flexion_deg = name == "dm_passive_flexion_fibres" ? 60 : 70;
+      if (name == "dm_passive_flexion") config.activity.end_flexion_deg = 70;
+      if (name == "dm_passive_flexion_fibres") config.activity.end_flexion_deg = 60;
       const RunResult run = simulate(config);
       EXPECT_EQ(run.status, RunStatus::Completed)
           << c->spec.id << " (" << c->spec.label << "): " << run.message;
