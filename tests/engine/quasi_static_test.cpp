@@ -162,6 +162,52 @@ TEST(QuasiStatic, DmAgreesWithASlowDynamicBendOfTheSamePhysics) {
   }
 }
 
+TEST(QuasiStatic, DefaultDesignAgreesWithASlowDynamicBend) {
+  // Bands (issue 13, stated before the comparison): condyle AP 0.5 mm, rotations 0.5 deg, TF, PF
+  // and posterior cam forces 5 % of their peak, over 10-120 deg. The dynamic bend is 30 s long,
+  // friction off (zero at rest) and its VM/VL drift controller on (knee_control.cpp; the static
+  // share stays at its initial value). Largest differences measured: medial AP 0.14 mm, lateral
+  // 0.12 mm, axial rotation 0.19 deg, TF 29 N, PF 44 N, cam 5 N. With the dynamic run's friction
+  // on (0.04) instead: medial AP 0.65 mm, lateral 0.45 mm, PF 124 N, cam 25 N (of a 27 N band):
+  // the 0.65 mm of the issue is friction, not the VM/VL controller. Regularised Coulomb friction
+  // is rate-independent once the sliding speed exceeds v_reg, so a slow bend carries it as fully
+  // as a fast one; the frictionless equilibrium is not its limit.
+  // The dynamic run starts seated and settles in the hold: frictionless, its equilibrium start
+  // does not settle (not_converged, 10,381 steps in the hold, on main too: the near-neutral ML
+  // mode of engine/MODEL.md 8a is undamped without friction).
+  ModelConfig dynamic = defaultModelConfig();
+  dynamic.activity.duration_s = 30;
+  dynamic.activity.start_pose = "seated";
+  dynamic.output.sample_rate_Hz = 20;
+  for (auto& [name, pair] : dynamic.contact) pair.friction = 0;
+  ModelConfig statics = quasiStatic(dynamic);
+  const RunResult d = simulate(dynamic), q = simulate(statics);
+  ASSERT_EQ(d.status, RunStatus::Completed) << d.message;
+  ASSERT_EQ(q.status, RunStatus::Completed) << q.message;
+  const auto& flexion = series(q, "flexion");
+  struct Band {
+    const char* name;
+    double absolute, relative;  // mm or deg; fraction of the dynamic peak
+  };
+  for (const Band& band :
+       {Band{"medial_ap", 0.5, 0}, Band{"lateral_ap", 0.5, 0}, Band{"axial_rotation", 0.5, 0},
+        Band{"varus_valgus", 0.5, 0}, Band{"force_tf_total", 0, 0.05}, Band{"force_pf", 0, 0.05},
+        Band{"force_cam_posterior", 0, 0.05}}) {
+    double peak = 0, worst = 0;
+    for (double f : flexion)
+      if (f >= 10) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
+    const double tolerance = band.absolute + band.relative * peak;
+    const auto& value = series(q, band.name);
+    for (std::size_t k = 0; k < flexion.size(); ++k) {
+      if (flexion[k] < 10) continue;
+      const double dynamicValue = valueAtFlexion(d, band.name, flexion[k]);
+      worst = std::max(worst, std::abs(value[k] - dynamicValue));
+      EXPECT_NEAR(value[k], dynamicValue, tolerance) << band.name << " at " << flexion[k] << " deg";
+    }
+    RecordProperty(std::string(band.name) + "_largest_difference", std::to_string(worst));
+  }
+}
+
 TEST(QuasiStatic, PassiveFlexionBalancesTheServoAndAgreesWithASlowDynamicOne) {
   // A passive flexion (engine/MODEL.md 7b) solved pose by pose: the flexion servo's torque is the
   // unknown that balances the flexion moment. Bands (issue 13's, stated before the comparison):
