@@ -169,9 +169,9 @@ TEST(QuasiStatic, DefaultDesignAgreesWithASlowDynamicBend) {
   // share stays at its initial value). Largest differences measured: medial AP 0.14 mm, lateral
   // 0.12 mm, axial rotation 0.19 deg, TF 29 N, PF 44 N, cam 5 N. With the dynamic run's friction
   // on (0.04) instead: medial AP 0.65 mm, lateral 0.45 mm, PF 124 N, cam 25 N (of a 27 N band):
-  // the 0.65 mm of the issue is friction, not the VM/VL controller. Regularised Coulomb friction
-  // is rate-independent once the sliding speed exceeds v_reg, so a slow bend carries it as fully
-  // as a fast one; the frictionless equilibrium is not its limit.
+  // the 0.65 mm of the issue is friction, not the VM/VL controller: the regularised friction,
+  // mu |F_n| v_t / sqrt(v_t^2 + v_reg^2) (contact_law.hpp), still carries a part of mu |F_n| at
+  // the slow bend's sliding speeds, which the frictionless equilibrium leaves out.
   // The dynamic run starts seated and settles in the hold: frictionless, its equilibrium start
   // does not settle (not_converged, 10,381 steps in the hold, on main too: the near-neutral ML
   // mode of engine/MODEL.md 8a is undamped without friction).
