@@ -6,7 +6,7 @@
 // is the time at which the activity's desired flexion passes it (no settling: the first sample
 // is the start flexion at t = 0), and the tibia is where the activity puts it then, at rest.
 // At each sample Newton (engine/statics/newton_solver.hpp, tolerance
-// activity.quasi_static_tolerance_N on the residual, Broyden-updated finite-difference Jacobian)
+// activity.quasi_static_tolerance_N on the residual, Broyden-updated Jacobian by stages)
 // starts from the previous equilibrium extrapolated along the path (then, if that fails, from
 // the previous equilibrium itself, then over halved flexion steps). The first pose starts from
 // the seated initial pose (initial_pose.hpp), which also sets the ligaments' rest lengths and the
@@ -14,7 +14,9 @@
 // solver's VM/VL controller is a slow drift corrector (it moves the share by the ML drift of the
 // patellar dome over seconds), with no static counterpart that the sparse patellofemoral contact
 // keeps well posed (solving for the share that holds the dome at its seat stalls at kinks of
-// that contact); a dynamic bend's share drifts from 0.40 to about 0.22 by 120 deg.
+// that contact); a dynamic bend's share drifts from 0.40 to about 0.22 by 120 deg, which moves
+// the condyles by less than 0.15 mm (quasi_static_test: a slow frictionless dynamic bend with the
+// controller on agrees within 0.14 mm; the larger offsets of a frictional one are friction's).
 // Outputs: every channel of a dynamic run (output_channels.hpp) plus "newton_iterations" and
 // "equilibrium_residual" [N] per sample. Statuses: not_converged (with the flexion and the
 // residual) when no equilibrium is found, controller_saturated when the quadriceps force needed

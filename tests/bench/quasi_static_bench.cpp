@@ -2,10 +2,11 @@
 // posterior-stabilised design at the default cloud spacing (1.6 mm), 5 to 120 deg in 1 deg steps
 // (116 poses; from 0 deg the start has had no equilibrium since the squat boundary conditions of
 // issue 11: Newton stalls at 34.9 N), and the same on the DM model (studies/models/dm_cr.toml).
-// Counters: poses, newton_iterations (summed over the poses), residual_evals (every evaluation of
-// the stages, finite-difference Jacobian columns included), jacobians (each costs one residual
-// evaluation per unknown, 12 or 13), ok (1: completed). Run: build/tests/bench/quasi_static_bench
-// --benchmark_repetitions=5
+// Counters: poses, newton_iterations (summed over the poses), start_iterations (the first pose's,
+// from the seated pose), residual_evals (full evaluations of every stage; the Jacobians by stages
+// need none), jacobians, ok (1: completed). Also one Jacobian by stages, one by forward
+// differences and one residual at the default design's seated 5 deg pose (the Equilibrium*
+// benchmarks). Run: build/tests/bench/quasi_static_bench --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true   (medians are the figures to quote)
 #include <benchmark/benchmark.h>
 
