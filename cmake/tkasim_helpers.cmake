@@ -1,3 +1,15 @@
+# ctest's limits of the tests are made for the optimised build; under the sanitizers a test runs
+# 3-5 times slower (more on a loaded machine), and every limit is TKASIM_TEST_TIMEOUT_SCALE times
+# longer (the tests' own limits scale by TKASIM_TEST_TIME_SCALE, which scripts/test --sanitize
+# sets: tests/study/tkasim_process.hpp). A limit only catches a hang.
+if(TKASIM_SANITIZE)
+  set(TKASIM_TEST_TIMEOUT_SCALE 6)
+else()
+  set(TKASIM_TEST_TIMEOUT_SCALE 1)
+endif()
+math(EXPR TKASIM_TEST_TIMEOUT_S "600 * ${TKASIM_TEST_TIMEOUT_SCALE}")
+math(EXPR TKASIM_TEST_DISCOVERY_TIMEOUT_S "60 * ${TKASIM_TEST_TIMEOUT_SCALE}")
+
 # tkasim_add_test(NAME SOURCES... [LIBS ...]): one GoogleTest executable registered with ctest.
 function(tkasim_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
@@ -7,7 +19,8 @@ function(tkasim_add_test name)
     TKASIM_DM_DATA_DIR="${TKASIM_DM_DATA_DIR}"
     TKASIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     TKASIM_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT ${TKASIM_TEST_DISCOVERY_TIMEOUT_S}
+                       PROPERTIES TIMEOUT ${TKASIM_TEST_TIMEOUT_S})
 endfunction()
 
 # tkasim_add_benchmark(NAME SOURCES... [LIBS ...]): one Google Benchmark program (not a test),

@@ -13,5 +13,6 @@ target_compile_definitions(distributed_cli_test PRIVATE
   TKASIM_MPI=$<BOOL:${TKASIM_MPI}>)
 add_dependencies(distributed_cli_test tkasim)
 add_test(NAME distributed_cli_test COMMAND distributed_cli_test)
-set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT 900
+math(EXPR distributed_cli_timeout_s "900 * ${TKASIM_TEST_TIMEOUT_SCALE}")
+set_tests_properties(distributed_cli_test PROPERTIES TIMEOUT ${distributed_cli_timeout_s}
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")

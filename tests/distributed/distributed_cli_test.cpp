@@ -227,7 +227,8 @@ TEST_F(DistributedCliTest, KilledMpiJobResumesWithoutMpiToTheSingleProcessFile) 
                              "spread.toml", "-o", "killed.h5", "--threads", "1"},
                             dir, "killed");
   // Kill every process of the job (mpirun and its ranks) once the file holds a finished case.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  const auto deadline =
+      std::chrono::steady_clock::now() + testing::scaleTestTime(std::chrono::minutes(4));
   std::size_t complete_before_kill = 0;
   while (complete_before_kill == 0 && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -54,10 +55,28 @@ inline Process startTkasim(const std::vector<std::string>& args, const std::file
 
 constexpr int kTimedOut = -1000;
 
+// The wall-time limits of these tests are made for the optimised build on a loaded machine; a
+// slower build multiplies them by TKASIM_TEST_TIME_SCALE (a number >= 1; `scripts/test
+// --sanitize` sets 6: the sanitizers slow a simulation 3-5 times, more on a loaded machine). The
+// limits only catch a hang, so a longer one weakens no assertion.
+inline double readTestTimeScale() {
+  const char* text = std::getenv("TKASIM_TEST_TIME_SCALE");
+  const double scale = text ? std::atof(text) : 1.0;
+  return scale >= 1.0 ? scale : 1.0;
+}
+
+// `limit` times TKASIM_TEST_TIME_SCALE.
+inline std::chrono::steady_clock::duration scaleTestTime(
+    std::chrono::steady_clock::duration limit) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(limit *
+                                                                         readTestTimeScale());
+}
+
 // Exit code, -signal when killed, or kTimedOut (after killing it) when the process runs longer
-// than the limit: a hung simulation fails the test instead of stalling it.
+// than the limit (scaled by scaleTestTime): a hung simulation fails the test instead of
+// stalling it.
 inline int waitFor(const Process& process, std::chrono::seconds limit = std::chrono::seconds(240)) {
-  const auto deadline = std::chrono::steady_clock::now() + limit;
+  const auto deadline = std::chrono::steady_clock::now() + scaleTestTime(limit);
   int status = 0;
   while (true) {
     const pid_t done = waitpid(process.pid, &status, WNOHANG);
