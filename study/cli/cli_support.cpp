@@ -59,18 +59,19 @@ std::filesystem::path prepareOutputFile(const std::string& given, const std::str
   return output;
 }
 
-void requireModestOutput(const ResolvedStudy& study, bool allowed) {
+void requireModestOutput(const std::vector<ResolvedCase>& cases, const std::string& source,
+                         bool allowed) {
   if (allowed) return;
   // The case with the most samples; its model gives the channel count (ligament and contact
   // sets may differ between cases, so every case with that many samples is counted).
   double most_samples = 0;
-  for (const ResolvedCase& c : study.cases) {
+  for (const ResolvedCase& c : cases) {
     if (!c.config) continue;
     const ActivityParams& a = c.config->activity;
     most_samples =
         std::max(most_samples, (a.settle_s + a.duration_s) * c.config->output.sample_rate_Hz + 1);
   }
-  for (const ResolvedCase& c : study.cases) {
+  for (const ResolvedCase& c : cases) {
     if (!c.config) continue;
     const ActivityParams& a = c.config->activity;
     const double samples = (a.settle_s + a.duration_s) * c.config->output.sample_rate_Hz + 1;
@@ -85,7 +86,7 @@ void requireModestOutput(const ResolvedStudy& study, bool allowed) {
                     "%.2g GB): lower output.sample_rate_Hz or the duration, or pass "
                     "--large-output",
                     c.spec.id.c_str(), samples, channels, bytes / 1e9, kMaxCaseOutputBytes / 1e9);
-      throw InputError(text, study.spec.source);
+      throw InputError(text, source);
     }
     return;  // one model of the largest sample count is enough
   }

@@ -44,8 +44,10 @@ std::filesystem::path prepareOutputFile(const std::string& given, const std::str
 constexpr double kMaxCaseOutputBytes = 512e6;
 // Throws InputError naming the case when a case's output, (settle_s + duration_s) x
 // output.sample_rate_Hz samples of every channel its model writes, exceeds kMaxCaseOutputBytes
-// and `allowed` (--large-output) is not set.
-void requireModestOutput(const ResolvedStudy& study, bool allowed);
+// and `allowed` (--large-output) is not set; `source` is the study file. `tkasim study` checks
+// each batch of cases as it is resolved (study_runner.hpp).
+void requireModestOutput(const std::vector<ResolvedCase>& cases, const std::string& source,
+                         bool allowed);
 
 // The command line of this process (/proc/self/cmdline), for provenance.
 std::string readCommandLine();

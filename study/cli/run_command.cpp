@@ -121,7 +121,7 @@ int runModel(const RunCommandOptions& options) {
         Setting{"activity.solver", std::make_shared<toml::value<std::string>>(solver), 0, 0};
   }
   const ResolvedStudy study = resolveStudy(spec);
-  requireModestOutput(study, options.large_output);
+  requireModestOutput(study.cases, study.spec.source, options.large_output);
   const std::filesystem::path output = options.output.empty()
                                            ? makeDefaultOutput(study.spec.name)
                                            : std::filesystem::path(options.output);

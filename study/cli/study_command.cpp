@@ -40,11 +40,13 @@ void analyzeFinishedStudy(const std::filesystem::path& output) {
   }
 }
 
-int runStudyCommand(const StudyCommandOptions& options, const ResolvedStudy& study,
+int runStudyCommand(const StudyCommandOptions& options, CaseSource& source,
                     const std::optional<Shard>& shard, const MpiJob* mpi);
 
 // Under an MPI launcher (mpirun -np N), rank 0 runs the command and hands out the cases, and the
-// other ranks run them (study/distributed/mpi_study.hpp).
+// other ranks run them (study/distributed/mpi_study.hpp); every rank resolves the whole study.
+// On its own, the study is streamed: its cases are made and resolved a batch at a time
+// (study_runner.hpp), and Ctrl-C is honoured from the moment the study file has been read.
 // `--dry-run`: the count and the listing (every case of a small study, the first and last of a
 // large one), made one case at a time: a study of 10^6 cases costs seconds, not its cases' models.
 int runDryRun(const StudyCommandOptions& options) {
@@ -60,23 +62,31 @@ int runStudyCommandOnRanks(const StudyCommandOptions& options) {
   std::optional<Shard> shard;
   if (!options.shard.empty()) shard = parseShard(options.shard, "--shard");
   if (options.dry_run) return runDryRun(options);
-  const ResolvedStudy study = resolveStudy(readStudyFile(options.study_file));
+  StudySpec spec = readStudyFile(options.study_file);
   const std::unique_ptr<MpiJob> mpi = MpiJob::join();
-  if (!mpi) return runStudyCommand(options, study, shard, nullptr);
+  if (!mpi) {
+    installInterruptHandler();
+    StudyStream stream(std::move(spec));
+    return runStudyCommand(options, stream, shard, nullptr);
+  }
   return mpi->runOrAbort([&] {
-    if (mpi->isWriter()) return runStudyCommand(options, study, shard, mpi.get());
+    const ResolvedStudy study = resolveStudy(std::move(spec));
+    if (mpi->isWriter()) {
+      ResolvedCases source(study);
+      return runStudyCommand(options, source, shard, mpi.get());
+    }
     const CaseFunction run_case = makeSimulateFunction(options.case_time_limit_s);
     mpi->serveCases(makeStudyCases(study, run_case), options.threads);
     return 0;
   });
 }
 
-int runStudyCommand(const StudyCommandOptions& options, const ResolvedStudy& study,
+int runStudyCommand(const StudyCommandOptions& options, CaseSource& source,
                     const std::optional<Shard>& shard, const MpiJob* mpi) {
-  requireModestOutput(study, options.large_output);
+  const StudySpec& spec = source.study().spec;
   const bool resume = options.resume || options.rerun_failed;
   const std::filesystem::path output =
-      prepareOutputFile(options.output, study.spec.name, resume, options.overwrite,
+      prepareOutputFile(options.output, spec.name, resume, options.overwrite,
                         "complete it (cases already in it with the same hash are kept)");
   StudyOptions study_options;
   study_options.output = output;
@@ -85,24 +95,38 @@ int runStudyCommand(const StudyCommandOptions& options, const ResolvedStudy& stu
   study_options.rerun_failed = options.rerun_failed;
   study_options.command_line = readCommandLine();
   study_options.shard = shard;
-  if (mpi) study_options.executor = mpi->makeExecutor();
+  study_options.check_cases = [&spec, &options](const std::vector<ResolvedCase>& cases) {
+    requireModestOutput(cases, spec.source, options.large_output);
+  };
+  if (mpi) {
+    study_options.executor = mpi->makeExecutor();
+    study_options.batch_cases = SIZE_MAX;
+  }
   const std::string ranks = mpi ? std::to_string(mpi->size()) + " MPI ranks x " : "";
   const std::string of_shard = shard ? " (shard " + toString(*shard) + ")" : "";
-  std::fprintf(stderr, "%s: %zu cases%s, %s%d threads, writing %s\n", study.spec.name.c_str(),
-               study.cases.size(), of_shard.c_str(), ranks.c_str(),
-               resolveThreadCount(options.threads), output.c_str());
   installInterruptHandler();
+  std::fprintf(stderr, "%s: %zu cases%s, %s%d threads, writing %s\n", spec.name.c_str(),
+               source.size(), of_shard.c_str(), ranks.c_str(), resolveThreadCount(options.threads),
+               output.c_str());
   const StudyReport report =
-      runStudy(study, makeSimulateFunction(options.case_time_limit_s), study_options);
-  std::fputs(formatReport(report).c_str(), stdout);
+      runStudy(source, makeSimulateFunction(options.case_time_limit_s), study_options);
   if (report.interrupted) {
-    std::fprintf(stderr,
-                 "tkasim: interrupted; the finished cases are kept in %s. Resume with:\n"
-                 "  tkasim study %s -o %s --resume\n",
-                 output.c_str(), options.study_file.c_str(), output.c_str());
+    if (report.wrote_file) {
+      std::fputs(formatReport(report).c_str(), stdout);
+      std::fprintf(stderr,
+                   "tkasim: interrupted; the finished cases are kept in %s. Resume with:\n"
+                   "  tkasim study %s -o %s --resume\n",
+                   output.c_str(), options.study_file.c_str(), output.c_str());
+    } else {
+      std::fprintf(stderr,
+                   "tkasim: interrupted before the first case ran; nothing was written. Start "
+                   "again with:\n  tkasim study %s -o %s\n",
+                   options.study_file.c_str(), output.c_str());
+    }
     return kExitInterrupted;
   }
-  if (study.design && !study.spec.outputs.empty()) analyzeFinishedStudy(output);
+  std::fputs(formatReport(report).c_str(), stdout);
+  if (source.study().design && !spec.outputs.empty()) analyzeFinishedStudy(output);
   return report.allCompleted() ? 0 : kExitCaseFailed;
 }
 

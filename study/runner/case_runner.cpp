@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <exception>
+#include <optional>
 #include <set>
 
 #include <tbb/blocked_range.h>
@@ -101,7 +102,10 @@ RunSummary runCases(const std::vector<CaseJob>& jobs, const std::vector<std::siz
   const auto start = std::chrono::steady_clock::now();
   RunSummary summary;
   summary.outcomes.resize(to_run.size());
-  ProgressReporter progress(to_run.size(), options.progress);
+  std::optional<ProgressReporter> own_progress;
+  if (!options.progress_reporter) own_progress.emplace(to_run.size(), options.progress);
+  ProgressReporter& progress =
+      options.progress_reporter ? *options.progress_reporter : *own_progress;
 
   const auto run_one = [&](std::size_t slot) {
     const CaseJob& job = jobs[to_run[slot]];
@@ -137,7 +141,7 @@ RunSummary runCases(const std::vector<CaseJob>& jobs, const std::vector<std::siz
         },
         tbb::simple_partitioner());
   });
-  progress.stop();
+  if (own_progress) own_progress->stop();
   summary.wall_time_s = secondsSince(start);
   return summary;
 }

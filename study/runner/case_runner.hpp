@@ -37,6 +37,8 @@ struct RunnerOptions {
   int threads = 0;  // 0: all cores
   ProgressMode progress = ProgressMode::Auto;
   RowFinisher finish_row;  // optional
+  // A reporter shared by several runs (a study's batches); none: runCases makes its own.
+  ProgressReporter* progress_reporter = nullptr;
 };
 
 struct CaseOutcome {

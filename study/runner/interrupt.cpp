@@ -34,4 +34,9 @@ bool interruptRequested() {
   return g_interrupted.load();
 }
 
+void clearInterruptRequest() {
+  g_interrupted.store(false);
+  installInterruptHandler();
+}
+
 }  // namespace tkasim::study

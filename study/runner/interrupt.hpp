@@ -10,5 +10,8 @@ namespace tkasim::study {
 void installInterruptHandler();
 // True once SIGINT arrived after installInterruptHandler().
 bool interruptRequested();
+// Forgets an interrupt and installs the handler again, for a program that runs another study
+// after an interrupted one (the tests).
+void clearInterruptRequest();
 
 }  // namespace tkasim::study

@@ -1,9 +1,11 @@
 #include "study/runner/study_runner.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <optional>
-#include <set>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 
@@ -18,21 +20,50 @@
 namespace tkasim::study {
 namespace {
 
+// A case's row of /cases from what is known of it (resolved or not:
+// study/sweep/resolved_study.hpp).
+CaseRow makeRow(const ResolvedCase& c) {
+  CaseRow row;
+  row.index = c.spec.index;
+  row.id = c.spec.id;
+  row.label = c.spec.label;
+  row.hash = c.hash;
+  row.params = c.params;
+  return row;
+}
+
+CaseJob makeJob(const ResolvedCase& c) {
+  CaseJob job;
+  job.row = makeRow(c);
+  job.model_toml = c.model_toml;
+  job.overrides_toml = c.overrides_toml;
+  job.rejection = c.rejection;
+  return job;
+}
+
 std::vector<CaseJob> makeJobs(const ResolvedStudy& study) {
   std::vector<CaseJob> jobs;
-  for (const ResolvedCase& c : study.cases) {
-    CaseJob job;
-    job.row.index = c.spec.index;
-    job.row.id = c.spec.id;
-    job.row.label = c.spec.label;
-    job.row.hash = c.hash;
-    job.row.params = c.params;
-    job.model_toml = c.model_toml;
-    job.overrides_toml = c.overrides_toml;
-    job.rejection = c.rejection;
-    jobs.push_back(std::move(job));
-  }
+  for (const ResolvedCase& c : study.cases) jobs.push_back(makeJob(c));
   return jobs;
+}
+
+// The position of case `id` in rows of the study's expansion (ids follow positions: "baseline"
+// first, then c0000, c0001, ...; study/sweep/case_expansion.hpp), or none when no row has it.
+std::optional<std::size_t> findCasePosition(const std::vector<CaseRow>& rows,
+                                            const std::string& id) {
+  const std::size_t offset = !rows.empty() && rows.front().id == "baseline" ? 1 : 0;
+  std::size_t position = 0;
+  if (id != "baseline") {
+    std::size_t number = 0;
+    const char* digits = id.data() + std::min<std::size_t>(1, id.size());
+    const auto [end, error] = std::from_chars(digits, id.data() + id.size(), number);
+    if (id.empty() || id[0] != 'c' || error != std::errc() || end != id.data() + id.size()) {
+      return std::nullopt;
+    }
+    position = number + offset;
+  }
+  if (position < rows.size() && rows[position].id == id) return position;
+  return std::nullopt;
 }
 
 Provenance makeProvenance(const ResolvedStudy& study, const StudyOptions& options) {
@@ -62,20 +93,12 @@ ResultsContents readForResume(const std::filesystem::path& output) {
   }
 }
 
-// The sampled cases' places in the design, for /sampling.
-std::vector<SampledCaseRow> listSampledCases(const ResolvedStudy& study) {
-  std::vector<SampledCaseRow> rows;
-  for (const ResolvedCase& c : study.cases) {
-    if (c.spec.grid >= 0)
-      rows.push_back({c.spec.index, c.spec.grid, c.spec.grid_label, c.spec.point});
-  }
-  return rows;
-}
-
-// What a sampled study adds next to /cases: /sampling.
-void writeStudyTables(const ResolvedStudy& study, hid_t file) {
+// What a sampled study adds next to /cases: /sampling, with the sampled cases' places in the
+// design.
+void writeStudyTables(const ResolvedStudy& study, const std::vector<SampledCaseRow>& sampled,
+                      hid_t file) {
   if (study.design) {
-    writeSampling(file, *study.spec.sampling, *study.design, listSampledCases(study));
+    writeSampling(file, *study.spec.sampling, *study.design, sampled);
   } else if (h5::hasLink(file, "sampling")) {
     h5::check(H5Ldelete(file, "sampling", H5P_DEFAULT), "delete /sampling");
   }
@@ -98,8 +121,10 @@ void measureOutputs(const ResolvedStudy& study, const RunResult& run, CaseRow& r
 // leaves the row pending (outputs and figures NaN): they are then measured on the stored series.
 std::vector<CaseRow>::const_iterator findFinishedRow(const ResultsContents& existing,
                                                      const CaseRow& row) {
-  const auto old_row = std::find_if(existing.rows.begin(), existing.rows.end(),
-                                    [&](const CaseRow& r) { return r.id == row.id; });
+  const std::optional<std::size_t> position = findCasePosition(existing.rows, row.id);
+  const auto old_row = position ? existing.rows.begin() + static_cast<std::ptrdiff_t>(*position)
+                                : std::find_if(existing.rows.begin(), existing.rows.end(),
+                                               [&](const CaseRow& r) { return r.id == row.id; });
   if (old_row == existing.rows.end()) return old_row;
   const bool records_it = old_row->hash == row.hash && old_row->status == row.status;
   return records_it ? old_row : existing.rows.end();
@@ -202,114 +227,249 @@ void requireReadableModelTexts(const ResultsContents& contents, const std::files
   }
 }
 
-StudyReport runStudy(const ResolvedStudy& study, const CaseFunction& run_case,
-                     const StudyOptions& options) {
-  StudyCases cases = makeStudyCases(study, run_case);
-  const std::vector<CaseJob>& jobs = cases.jobs;
-  std::vector<CaseRow> rows;
-  for (const CaseJob& job : jobs) rows.push_back(job.row);
-  const Provenance provenance = makeProvenance(study, options);
-  StudyReport report;
-  const auto in_shard = [&](std::size_t i) { return !options.shard || options.shard->owns(i); };
-  for (std::size_t i = 0; i < jobs.size(); ++i) report.case_count += in_shard(i) ? 1 : 0;
+std::size_t resolveBatchSize(const StudyOptions& options) {
+  if (options.batch_cases > 0) return options.batch_cases;
+  return std::max<std::size_t>(kMinBatchCases,
+                               kBatchCasesPerThread * resolveThreadCount(options.threads));
+}
 
-  std::vector<std::size_t> to_run;
-  FileInfo info;
-  std::optional<ResultsFile> file;
-  if ((options.resume || options.rerun_failed) && std::filesystem::exists(options.output)) {
-    const ResultsContents existing = readForResume(options.output);
-    requireReadableModelTexts(existing, options.output);
-    std::set<std::string> kept;
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const auto stored = existing.cases.find(rows[i].id);
-      if (stored != existing.cases.end() &&
-          keepStored(stored->second, rows[i], options.rerun_failed)) {
-        const CaseRow& old = stored->second.record.row;
-        rows[i].status = old.status;
-        rows[i].message = old.message;
-        rows[i].wall_time_s = old.wall_time_s;
-        kept.insert(rows[i].id);
-        report.kept_count += in_shard(i) ? 1 : 0;
-      } else if (in_shard(i)) {
-        to_run.push_back(i);
-      }
+namespace {
+
+// What runStudy keeps while it runs a study batch by batch.
+class StudyRun {
+ public:
+  StudyRun(CaseSource& source, const CaseFunction& run_case, const StudyOptions& options)
+      : source_(source),
+        study_(source.study()),
+        run_case_(run_case),
+        options_(options),
+        provenance_(makeProvenance(study_, options)) {}
+
+  StudyReport run();
+
+ private:
+  bool inShard(std::size_t i) const { return !options_.shard || options_.shard->owns(i); }
+  bool makeRows();
+  void openFile();
+  void runBatch(std::size_t first, std::vector<ResolvedCase> cases);
+  void showStoredOutcomes();
+
+  CaseSource& source_;
+  const ResolvedStudy& study_;
+  const CaseFunction& run_case_;
+  const StudyOptions& options_;
+  const Provenance provenance_;
+  StudyReport report_;
+  std::vector<CaseRow> rows_;  // every case's, in expansion order
+  std::vector<SampledCaseRow> sampled_;
+  std::optional<ResultsContents> existing_;  // the file being completed (resume)
+  std::vector<CaseColumnInfo> old_columns_;  // its /case_columns
+  std::optional<ResultsFile> file_;
+  FileInfo info_;
+  std::optional<ProgressReporter> progress_;
+  std::size_t stored_ = 0;  // cases the writer has stored
+  std::size_t to_run_ = 0;  // cases handed to the runner
+};
+
+// Every case's row as the table first holds it, one case at a time (a study's cases are not
+// resolved yet). False when Ctrl-C came first.
+bool StudyRun::makeRows() {
+  const std::size_t count = source_.size();
+  rows_.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    if (interruptRequested()) return false;
+    const ResolvedCase c = source_.peek(i);
+    rows_.push_back(makeRow(c));
+    if (c.spec.grid >= 0) {
+      sampled_.push_back({c.spec.index, c.spec.grid, c.spec.grid_label, c.spec.point});
     }
-    file.emplace(ResultsFile::openForUpdate(options.output));
-    requireSameShard(*file, options.shard);
-    const std::vector<CaseColumnInfo> old_columns = readCaseColumns(file->handle());
-    for (CaseRow& row : rows) {
-      if (kept.count(row.id) == 0) continue;
-      keepOutputs(study, existing, old_columns, file->handle(), row);
-      keepFigures(existing, file->handle(), row);
-    }
-    info = existing.info;
-    const FileInfo now = makeFileInfo(options.kind, study.spec.name);
-    info.kind = now.kind;
-    info.name = now.name;
-    info.engine_version = now.engine_version;
-    info.git_commit = now.git_commit;
-    info.git_dirty = now.git_dirty;
-    info.host = now.host;
-    info.resumed_utc = now.started_utc;
-    info.finished_utc.clear();
-    file->writeInfo(info);
-    file->writeProvenance(provenance);
-    // The table first: a case about to be replaced reads `pending` before its group goes.
-    file->writeCaseTable(study.columns, rows, study.column_info);
-    writeStudyTables(study, file->handle());
-    for (const auto& [id, stored] : existing.cases) {
-      if (kept.count(id) == 0) file->removeCase(id);
+  }
+  return true;
+}
+
+// Until its batch is resolved, a case the file holds complete keeps the row of its stored
+// outcome (hash, status, figures), so that a run stopped before it leaves the file as it was.
+void StudyRun::showStoredOutcomes() {
+  for (const auto& [id, stored] : existing_->cases) {
+    const std::optional<std::size_t> position = findCasePosition(rows_, id);
+    if (!position || !stored.complete) continue;
+    CaseRow& row = rows_[*position];
+    const CaseRow& old = stored.record.row;
+    row.hash = old.hash;
+    row.status = old.status;
+    row.message = old.message;
+    row.wall_time_s = old.wall_time_s;
+    const auto old_row = findFinishedRow(*existing_, row);
+    if (old_row != existing_->rows.end()) row.figures = old_row->figures;
+  }
+}
+
+// Creates the results file, or opens the file being completed and removes the groups of cases
+// the study does not have and the half-written ones; writes the table.
+void StudyRun::openFile() {
+  report_.wrote_file = true;
+  if (existing_) {
+    file_.emplace(ResultsFile::openForUpdate(options_.output));
+    requireSameShard(*file_, options_.shard);
+    old_columns_ = readCaseColumns(file_->handle());
+    info_ = existing_->info;
+    const FileInfo now = makeFileInfo(options_.kind, study_.spec.name);
+    info_.kind = now.kind;
+    info_.name = now.name;
+    info_.engine_version = now.engine_version;
+    info_.git_commit = now.git_commit;
+    info_.git_dirty = now.git_dirty;
+    info_.host = now.host;
+    info_.resumed_utc = now.started_utc;
+    info_.finished_utc.clear();
+    file_->writeInfo(info_);
+    file_->writeProvenance(provenance_);
+    // The table first: a case about to be removed reads `pending` before its group goes.
+    file_->writeCaseTable(study_.columns, rows_, study_.column_info);
+    writeStudyTables(study_, sampled_, file_->handle());
+    for (const auto& [id, stored] : existing_->cases) {
+      if (!stored.complete || !findCasePosition(rows_, id)) file_->removeCase(id);
     }
   } else {
-    info = makeFileInfo(options.kind, study.spec.name);
-    file.emplace(ResultsFile::create(options.output, info, provenance));
-    writeShardMarker(file->handle(), options.shard);
-    file->writeCaseTable(study.columns, rows, study.column_info);
-    writeStudyTables(study, file->handle());
-    file->flush();
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (in_shard(i)) to_run.push_back(i);
+    info_ = makeFileInfo(options_.kind, study_.spec.name);
+    file_.emplace(ResultsFile::create(options_.output, info_, provenance_));
+    writeShardMarker(file_->handle(), options_.shard);
+    file_->writeCaseTable(study_.columns, rows_, study_.column_info);
+    writeStudyTables(study_, sampled_, file_->handle());
+    file_->flush();
+  }
+}
+
+// Decides which cases of the batch run (resume: a case whose stored group has its hash and a
+// kept outcome is kept), writes the batch's rows, removes the groups it replaces, runs the rest
+// through the single writer and takes their outcomes.
+void StudyRun::runBatch(std::size_t first, std::vector<ResolvedCase> cases) {
+  std::vector<CaseJob> jobs;
+  std::vector<std::size_t> to_run;
+  std::vector<std::string> replaced;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    CaseRow& row = rows_[first + k];
+    row = makeRow(cases[k]);
+    const StoredCase* stored = nullptr;
+    if (existing_) {
+      const auto found = existing_->cases.find(row.id);
+      if (found != existing_->cases.end()) stored = &found->second;
     }
+    if (stored && keepStored(*stored, row, options_.rerun_failed)) {
+      const CaseRow& old = stored->record.row;
+      row.status = old.status;
+      row.message = old.message;
+      row.wall_time_s = old.wall_time_s;
+      keepOutputs(study_, *existing_, old_columns_, file_->handle(), row);
+      keepFigures(*existing_, file_->handle(), row);
+      report_.kept_count += inShard(first + k) ? 1 : 0;
+    } else {
+      if (stored) replaced.push_back(row.id);
+      if (inShard(first + k)) to_run.push_back(k);
+    }
+    jobs.push_back(makeJob(cases[k]));
+    cases[k].model_toml.clear();  // the job holds it
   }
+  file_->writeCaseRows(std::span<const CaseRow>(rows_).subspan(first, cases.size()));
+  for (const std::string& id : replaced) file_->removeCase(id);
 
-  ResultsQueue queue(std::move(*file));
-  file.reset();
-  const RunnerOptions runner_options{options.threads, options.progress, cases.finish_row};
-  report.summary = options.executor
-                       ? options.executor(jobs, to_run, cases.run_job, queue, runner_options)
-                       : runCases(jobs, to_run, cases.run_job, queue, runner_options);
-  std::optional<ResultsFile> finished;
+  ResultsQueue queue(std::move(*file_));
+  file_.reset();
+  const JobFunction run_job = [&](std::size_t k) { return run_case_(*cases[k].config); };
+  RowFinisher finish_row;
+  if (!study_.spec.outputs.empty()) {
+    finish_row = [this](std::size_t, const RunResult& run, CaseRow& row) {
+      measureOutputs(study_, run, row);
+    };
+  }
+  const RunnerOptions runner_options{options_.threads, options_.progress, finish_row,
+                                     progress_ ? &*progress_ : nullptr};
+  RunSummary summary = options_.executor
+                           ? options_.executor(jobs, to_run, run_job, queue, runner_options)
+                           : runCases(jobs, to_run, run_job, queue, runner_options);
+  to_run_ += to_run.size();
   try {
-    finished.emplace(queue.finish());
+    file_.emplace(queue.finish());
+    stored_ += queue.storedCount();
   } catch (const std::exception& error) {
-    throw std::runtime_error("writing " + options.output.string() + " failed after " +
-                             std::to_string(queue.storedCount()) + " of the " +
-                             std::to_string(to_run.size()) +
-                             " cases to run were stored (they are kept: free space, then run "
-                             "the same command with --resume): " +
-                             error.what());
+    throw std::runtime_error(
+        "writing " + options_.output.string() + " failed after " +
+        std::to_string(stored_ + queue.storedCount()) + " of the " + std::to_string(to_run_) +
+        " cases handed to the runner were stored (they are kept: free space, then run the same "
+        "command with --resume): " +
+        error.what());
   }
-  report.interrupted = interruptRequested();
-  if (!report.interrupted) info.finished_utc = formatUtcNow();
-  finished->writeInfo(info);
-  finished->close();
-
   for (std::size_t slot = 0; slot < to_run.size(); ++slot) {
-    const CaseOutcome& outcome = report.summary.outcomes[slot];
-    CaseRow& row = rows[to_run[slot]];
+    CaseOutcome& outcome = summary.outcomes[slot];
+    CaseRow& row = rows_[first + to_run[slot]];
     row.status = outcome.status;
     row.message = outcome.message;
     row.wall_time_s = outcome.wall_time_s;
+    report_.summary.outcomes.push_back(std::move(outcome));
   }
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const CaseRow& row = rows[i];
-    if (in_shard(i) && row.status != CaseStatus::Completed) {
-      report.failures.push_back({row.id, row.label, row.status, row.message, row.wall_time_s});
-    } else if (row.message.rfind("warning:", 0) == 0) {
-      report.warnings.push_back({row.id, row.label, row.status, row.message, row.wall_time_s});
+}
+
+StudyReport StudyRun::run() {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t count = source_.size();
+  for (std::size_t i = 0; i < count; ++i) report_.case_count += inShard(i) ? 1 : 0;
+  if ((options_.resume || options_.rerun_failed) && std::filesystem::exists(options_.output)) {
+    existing_.emplace(readForResume(options_.output));
+    requireReadableModelTexts(*existing_, options_.output);
+  }
+  report_.interrupted = !makeRows();
+  if (report_.interrupted) return report_;
+  std::size_t expected = report_.case_count;
+  if (existing_) {
+    showStoredOutcomes();
+    for (std::size_t i = 0; i < count; ++i) {
+      expected -= inShard(i) && isFinished(rows_[i].status) ? 1 : 0;
     }
   }
-  return report;
+  if (!options_.executor) progress_.emplace(expected, options_.progress);  // else its own
+  const std::size_t batch = resolveBatchSize(options_);
+  for (std::size_t first = 0; first < count; first += std::min(batch, count - first)) {
+    std::vector<ResolvedCase> cases;
+    const std::size_t end = first + std::min(batch, count - first);
+    for (std::size_t i = first; i < end && !interruptRequested(); ++i) {
+      cases.push_back(source_.resolve(i));
+    }
+    if (interruptRequested()) break;
+    if (options_.check_cases) options_.check_cases(cases);
+    if (!file_) openFile();
+    runBatch(first, std::move(cases));
+  }
+  if (progress_) progress_->stop();
+  report_.interrupted = interruptRequested();
+  if (file_) {
+    if (!report_.interrupted) info_.finished_utc = formatUtcNow();
+    file_->writeInfo(info_);
+    file_->close();
+  }
+  report_.summary.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const CaseRow& row = rows_[i];
+    if (inShard(i) && row.status != CaseStatus::Completed) {
+      report_.failures.push_back({row.id, row.label, row.status, row.message, row.wall_time_s});
+    } else if (row.message.rfind("warning:", 0) == 0) {
+      report_.warnings.push_back({row.id, row.label, row.status, row.message, row.wall_time_s});
+    }
+  }
+  return report_;
+}
+
+}  // namespace
+
+StudyReport runStudy(CaseSource& source, const CaseFunction& run_case,
+                     const StudyOptions& options) {
+  return StudyRun(source, run_case, options).run();
+}
+
+StudyReport runStudy(const ResolvedStudy& study, const CaseFunction& run_case,
+                     const StudyOptions& options) {
+  ResolvedCases source(study);
+  return runStudy(source, run_case, options);
 }
 
 std::string formatReport(const StudyReport& report) {

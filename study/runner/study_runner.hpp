@@ -1,5 +1,17 @@
-// Runs a resolved study into its results file: creates the file (or, with resume, completes an
-// existing one), runs the cases in parallel through the single writer, and reports.
+// Runs a study into its results file: creates the file (or, with resume, completes an existing
+// one), runs the cases in parallel through the single writer, and reports.
+//
+// Batches: the cases are resolved and run a batch at a time (StudyOptions::batch_cases, in
+// expansion order), so that a study of 10^6 cases holds one batch of resolved models (~21 KB a
+// case) and its rows (~0.4 KB a case), and its first cases start at once. First every case's row
+// is made without resolving its model (CaseSource::peek: id, label, the values its overrides
+// set) and /cases is written with them all pending; then each batch is resolved, its rows are
+// rewritten with their hashes and resolved values, and it runs; the next batch starts when
+// every case of this one is stored. A case's model, hash and series do not depend on the batch
+// size, so the file of a study run to its end is the same for every batch size, and a stopped
+// study's file lists the cases of the batches not reached with an empty hash.
+// Ctrl-C (interrupt.hpp) is honoured in every phase: while the rows are made nothing is written;
+// later no case of the running batch starts, no batch follows, and the finished ones are kept.
 //
 // Resume: a case of the study is kept from the existing file when the file holds a complete
 // /runs/<id> group with the same hash that completed (or, without rerun_failed, that finished
@@ -45,7 +57,19 @@ struct StudyOptions {
   std::string command_line;    // stored as provenance
   std::optional<Shard> shard;  // run only this shard's cases (study/distributed/shard.hpp)
   CaseExecutor executor;       // empty: runCases
+  // Cases resolved and run at a time: 0 for kBatchCasesPerThread per thread (at least
+  // kMinBatchCases), SIZE_MAX for all at once (an MPI study: its ranks resolve every case).
+  std::size_t batch_cases = 0;
+  // Called on each batch of resolved cases before anything of it is written or run (the
+  // command line's bound on a case's output); throws to stop the study.
+  std::function<void(const std::vector<ResolvedCase>&)> check_cases;
 };
+
+// A batch keeps every thread busy but for its last cases (at most one case per thread idles
+// while they finish): 32 cases a thread lose less than 1/32 of the wall time to that.
+constexpr std::size_t kBatchCasesPerThread = 32;
+constexpr std::size_t kMinBatchCases = 64;
+std::size_t resolveBatchSize(const StudyOptions& options);
 
 struct StudyReport {
   std::size_t case_count = 0;         // cases of the study (of the shard)
@@ -54,6 +78,7 @@ struct StudyReport {
   std::vector<CaseOutcome> failures;  // every case of the file that did not complete, in order
   std::vector<CaseOutcome> warnings;  // completed cases whose message is a warning
   bool interrupted = false;           // Ctrl-C stopped it (interrupt.hpp); pending cases remain
+  bool wrote_file = false;            // the file was created or opened (not before the first batch)
   bool allCompleted() const { return failures.empty(); }
 };
 
@@ -66,6 +91,9 @@ struct StudyCases {
 };
 StudyCases makeStudyCases(const ResolvedStudy& study, const CaseFunction& run_case);
 
+// Runs the study of `source` (a StudyStream for `tkasim study`).
+StudyReport runStudy(CaseSource& source, const CaseFunction& run_case, const StudyOptions& options);
+// The same for a study resolved whole.
 StudyReport runStudy(const ResolvedStudy& study, const CaseFunction& run_case,
                      const StudyOptions& options);
 

@@ -505,7 +505,11 @@ ResultsFile ResultsFile::create(const std::filesystem::path& path, const FileInf
                                 const Provenance& provenance) {
   h5::silenceErrorPrinting();
   h5::Handle creation = h5::takePlist(H5Pcreate(H5P_FILE_CREATE), "file creation properties");
-  h5::check(H5Pset_istore_k(creation.get(), 1), "set chunk index node size");
+  // Chunk index nodes of 2K = 4 entries: small for the many one-chunk series of a file, and a
+  // B-tree of logarithmic height. K = 1 (2 entries) makes HDF5 1.10's v1 B-tree one level deeper
+  // per chunk past the second, and a dataset of more than 256 chunks cannot be written ("unable
+  // to encode node level"): a /cases of more than 16,384 rows (256 chunks of 64) failed.
+  h5::check(H5Pset_istore_k(creation.get(), 2), "set chunk index node size");
   const h5::Handle access = makeWriterAccess();
   h5::Handle file =
       h5::takeFile(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation.get(), access.get()),
@@ -592,13 +596,16 @@ void ResultsFile::writeCaseTable(const std::vector<ParamColumn>& columns,
     h5::check(H5Ldelete(f, kCaseTable, H5P_DEFAULT), "delete /cases");
     flush();  // before any reuse of the freed space (see removeCase)
   }
-  std::vector<h5::TableRow> cells;
-  for (std::size_t r = 0; r < rows.size(); ++r) {
-    TKASIM_DEMAND(rows[r].index == static_cast<int>(r));
-    cells.push_back(makeCaseCells(rows[r], columns));
-  }
-  h5::createTable(f, kCaseTable, makeCaseColumns(columns), cells);
+  h5::createTable(f, kCaseTable, makeCaseColumns(columns), {});
   columns_ = columns;
+  // A block of rows at a time: the cells of a row take ~1.3 KB in memory (a study of 10^6 cases
+  // would need 1.3 GB at once).
+  constexpr std::size_t kRowsPerWrite = 4096;
+  for (std::size_t first = 0; first < rows.size(); first += kRowsPerWrite) {
+    TKASIM_DEMAND(rows[first].index == static_cast<int>(first));
+    writeRows(std::span<const CaseRow>(rows).subspan(first,
+                                                     std::min(kRowsPerWrite, rows.size() - first)));
+  }
   std::vector<CaseColumnInfo> info = listFixedColumnInfo();
   if (column_info.empty()) {
     for (const ParamColumn& column : columns) info.push_back(makeParameterInfo(column));
@@ -617,6 +624,22 @@ void ResultsFile::writeCaseRow(const CaseRow& row, std::optional<std::size_t> ro
   h5::writeTableRows(file_.get(), kCaseTable, makeCaseColumns(columns_), position,
                      {makeCaseCells(row, columns_)});
   flush();
+}
+
+void ResultsFile::writeCaseRows(std::span<const CaseRow> rows) {
+  writeRows(rows);
+  flush();
+}
+
+void ResultsFile::writeRows(std::span<const CaseRow> rows) {
+  if (rows.empty()) return;
+  std::vector<h5::TableRow> cells;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    TKASIM_DEMAND(rows[r].index == rows[0].index + static_cast<int>(r));
+    cells.push_back(makeCaseCells(rows[r], columns_));
+  }
+  h5::writeTableRows(file_.get(), kCaseTable, makeCaseColumns(columns_),
+                     static_cast<std::uint64_t>(rows[0].index), cells);
 }
 
 void ResultsFile::writeCase(const CaseRecord& record, std::optional<std::size_t> position) {

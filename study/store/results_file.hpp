@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,9 @@ class ResultsFile {
   // The row goes to position row.index unless `position` is given (an optimisation keeps a few
   // evaluations, whose index is the evaluation's, at positions 0, 1, ...).
   void writeCaseRow(const CaseRow& row, std::optional<std::size_t> position = std::nullopt);
+  // Rewrites the consecutive rows rows[0].index, rows[0].index + 1, ... of /cases in one write
+  // (a study's batch of cases, study_runner.hpp), flushes.
+  void writeCaseRows(std::span<const CaseRow> rows);
   // Writes /runs/<id> (replacing an old group of that id), flushes, then writes its row, with
   // the summary figures of record.run when record.row.figures is empty.
   void writeCase(const CaseRecord& record, std::optional<std::size_t> position = std::nullopt);
@@ -111,7 +115,8 @@ class ResultsFile {
 
  private:
   ResultsFile(std::filesystem::path path, h5::Handle file);
-  void journal(const std::string& line);  // appends and syncs one line
+  void journal(const std::string& line);          // appends and syncs one line
+  void writeRows(std::span<const CaseRow> rows);  // writeCaseRows without the flush
 
   std::filesystem::path path_;
   h5::Handle file_;

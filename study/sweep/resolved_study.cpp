@@ -192,7 +192,23 @@ PreparedStudy prepareStudy(StudySpec spec) {
   return prepared;
 }
 
-// Resolves one case; grid_models caches the model of each grid point before sampling.
+// The column values of a case whose model is not known (rejected, or not resolved yet): the
+// values its overrides set, else the base model's; draws and outputs NaN.
+std::vector<ParamValue> makeUnresolvedParams(const BaseModel& base, const ResolvedStudy& study,
+                                             const Settings& overrides) {
+  std::vector<ParamValue> params;
+  for (std::size_t i = 0; i < study.draw_column; ++i) {
+    const ParamColumn& column = study.columns[i];
+    const auto set = overrides.find(column.key);
+    params.push_back(set != overrides.end()
+                         ? makeParamValue(*set->second.value, column.type)
+                         : conform(readModelValue(base.config, column.key), column.type));
+  }
+  params.resize(study.columns.size(), kNaN);
+  return params;
+}
+
+// Resolves one case; grid_models caches the model of its grid point before sampling.
 ResolvedCase resolveCase(const PreparedStudy& prepared, const CaseSpec& case_spec,
                          std::map<int, ResolvedModel>& grid_models) {
   const ResolvedStudy& study = prepared.study;
@@ -233,17 +249,15 @@ ResolvedCase resolveCase(const PreparedStudy& prepared, const CaseSpec& case_spe
     c.model_toml.clear();
     c.rejection = rejection;
   }
-  for (std::size_t i = 0; i < study.draw_column; ++i) {
-    const ParamColumn& column = study.columns[i];
-    const auto set = c.spec.overrides.find(column.key);
-    if (c.config) {
+  if (!c.config) {
+    c.params = makeUnresolvedParams(base, study, c.spec.overrides);
+  } else {
+    for (std::size_t i = 0; i < study.draw_column; ++i) {
+      const ParamColumn& column = study.columns[i];
       c.params.push_back(conform(readModelValue(*c.config, column.key), column.type));
-    } else if (set != c.spec.overrides.end()) {
-      c.params.push_back(makeParamValue(*set->second.value, column.type));
-    } else {
-      c.params.push_back(conform(readModelValue(base.config, column.key), column.type));
     }
   }
+  c.params.resize(study.draw_column, kNaN);
   for (std::size_t p = 0; p < study.output_column - study.draw_column; ++p) {
     c.params.push_back(p < c.draws.size() ? c.draws[p] : kNaN);
   }
@@ -318,6 +332,52 @@ ResolvedStudy resolveStudy(StudySpec spec) {
     prepared.study.cases.push_back(resolveCase(prepared, case_spec, grid_models));
   }
   return std::move(prepared.study);
+}
+
+ResolvedCases::ResolvedCases(const ResolvedStudy& study) : study_(study) {}
+
+ResolvedCase ResolvedCases::peek(std::size_t index) const {
+  return study_.cases.at(index);
+}
+
+ResolvedCase ResolvedCases::resolve(std::size_t index) {
+  return study_.cases.at(index);
+}
+
+struct StudyStream::State {
+  explicit State(StudySpec spec)
+      : prepared(prepareStudy(std::move(spec))), expansion(prepared.study.spec) {
+    requireRunnableCaseCount(prepared.study.spec, expansion.size());
+  }
+  PreparedStudy prepared;
+  CaseExpansion expansion;                   // refers to prepared.study.spec
+  std::map<int, ResolvedModel> grid_models;  // the model of the last grid point resolved
+};
+
+StudyStream::StudyStream(StudySpec spec) : state_(std::make_unique<State>(std::move(spec))) {}
+
+StudyStream::~StudyStream() = default;
+
+const ResolvedStudy& StudyStream::study() const {
+  return state_->prepared.study;
+}
+
+std::size_t StudyStream::size() const {
+  return state_->expansion.size();
+}
+
+ResolvedCase StudyStream::peek(std::size_t index) const {
+  ResolvedCase c;
+  c.spec = state_->expansion.at(index);
+  c.params = makeUnresolvedParams(state_->prepared.base, state_->prepared.study, c.spec.overrides);
+  return c;
+}
+
+ResolvedCase StudyStream::resolve(std::size_t index) {
+  const CaseSpec spec = state_->expansion.at(index);
+  std::map<int, ResolvedModel>& grid_models = state_->grid_models;
+  if (!grid_models.empty() && grid_models.begin()->first != spec.grid) grid_models.clear();
+  return resolveCase(state_->prepared, spec, grid_models);
 }
 
 std::string formatCaseListing(const ResolvedStudy& study) {

@@ -4,6 +4,7 @@
 // there).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,60 @@ void checkStudySettings(const StudySpec& spec);
 // overrides of the case (a number, a vector, a ligament's bundles), set after the grid point's,
 // so that the hash covers them. The same seed gives the same values and hashes.
 ResolvedStudy resolveStudy(StudySpec spec);
+
+// The cases of a study in expansion order, as a runner takes them (study_runner.hpp): each
+// case as far as it is known without resolving its model, and each case resolved on request.
+class CaseSource {
+ public:
+  virtual ~CaseSource() = default;
+  // The parts of the study its cases share (spec, base model text, columns, design); `cases`
+  // is empty for a StudyStream.
+  virtual const ResolvedStudy& study() const = 0;
+  virtual std::size_t size() const = 0;
+  // Case `index` before its model is resolved: its spec and column values (the values its
+  // overrides set, else the base model's; draws and outputs NaN), no model and no hash. A study
+  // resolved whole gives the resolved case.
+  virtual ResolvedCase peek(std::size_t index) const = 0;
+  // Case `index` resolved: resolveStudy's cases[index].
+  virtual ResolvedCase resolve(std::size_t index) = 0;
+};
+
+// A study resolved whole (resolveStudy) as a CaseSource; refers to the study, which must
+// outlive it.
+class ResolvedCases final : public CaseSource {
+ public:
+  explicit ResolvedCases(const ResolvedStudy& study);
+  const ResolvedStudy& study() const override { return study_; }
+  std::size_t size() const override { return study_.cases.size(); }
+  ResolvedCase peek(std::size_t index) const override;
+  ResolvedCase resolve(std::size_t index) override;
+
+ private:
+  const ResolvedStudy& study_;
+};
+
+// A study whose cases are made and resolved one at a time on request (`tkasim study`): it holds
+// the study's shared parts and no case, so that a runner of a study of 10^6 cases holds only the
+// cases it has resolved and not yet dropped. A case resolves to resolveStudy's cases[index] in
+// any order; resolved in increasing order, a sampled study's grid point model is made once.
+class StudyStream final : public CaseSource {
+ public:
+  // Checks the study and loads its base model as resolveStudy does, and refuses a study of more
+  // than kMaxStudyCases cases (InputError); resolves no case.
+  explicit StudyStream(StudySpec spec);
+  StudyStream(const StudyStream&) = delete;
+  StudyStream& operator=(const StudyStream&) = delete;
+  ~StudyStream() override;
+
+  const ResolvedStudy& study() const override;
+  std::size_t size() const override;
+  ResolvedCase peek(std::size_t index) const override;
+  ResolvedCase resolve(std::size_t index) override;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // The study of a single model file (`tkasim run`): one case c0000, no overrides. An empty path
 // means the built-in default model (name "default").

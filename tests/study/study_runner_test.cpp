@@ -3,8 +3,12 @@
 // edited study to exactly the file of an uninterrupted run.
 #include "study/runner/study_runner.hpp"
 
+#include <signal.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
@@ -13,6 +17,7 @@
 #include <hdf5.h>
 
 #include "engine/common/input_error.hpp"
+#include "study/runner/interrupt.hpp"
 #include "study/store/case_columns.hpp"
 #include "study/store/case_figures.hpp"
 #include "study/store/hdf5_table.hpp"
@@ -339,6 +344,121 @@ TEST(StudyRunnerTest, ResumeAfterAStopBetweenACaseAndItsRowMeasuresItsFigures) {
   EXPECT_TRUE(report.allCompleted());
   testing::expectSameStudy(readResultsFile(dir / "reference.h5"),
                            readResultsFile(dir / "stopped.h5"));
+}
+
+// A StudyStream run in batches of 2 (the last one short) writes the file of the study resolved
+// whole and run in one batch: the batch size changes nothing a file holds.
+TEST(StudyRunnerTest, StreamedBatchesWriteTheFileOfOneBatch) {
+  const auto dir = testing::makeScratchDir("runner_batches");
+  const ResolvedStudy whole = resolveText(dir, kStudy);
+  StudyOptions one_batch = makeOptions(dir / "whole.h5", 2);
+  one_batch.batch_cases = SIZE_MAX;
+  runStudy(whole, runAnalyticFailingAtTilt5, one_batch);
+  StudyStream stream(readStudyFile(dir / "study.toml"));
+  StudyOptions batches = makeOptions(dir / "batches.h5", 2);
+  batches.batch_cases = 2;
+  const StudyReport report = runStudy(stream, runAnalyticFailingAtTilt5, batches);
+  EXPECT_EQ(report.case_count, 9u);
+  EXPECT_EQ(report.summary.outcomes.size(), 9u);
+  EXPECT_EQ(report.failures.size(), 2u);
+  testing::expectSameStudy(readResultsFile(dir / "whole.h5"), readResultsFile(dir / "batches.h5"));
+}
+
+// A CaseSource that counts the models resolved, to bound what a streamed run holds.
+class CountingSource final : public CaseSource {
+ public:
+  explicit CountingSource(CaseSource& source) : source_(source) {}
+  const ResolvedStudy& study() const override { return source_.study(); }
+  std::size_t size() const override { return source_.size(); }
+  ResolvedCase peek(std::size_t index) const override { return source_.peek(index); }
+  ResolvedCase resolve(std::size_t index) override {
+    ++resolved;
+    return source_.resolve(index);
+  }
+  std::atomic<std::size_t> resolved{0};
+
+ private:
+  CaseSource& source_;
+};
+
+// Ctrl-C (SIGINT to the process) while the third case runs: the running batch finishes, no
+// other starts, the file lists every case (the cases of batches not reached with no hash yet),
+// and --resume in other batches completes it to the uninterrupted file.
+TEST(StudyRunnerTest, InterruptedStreamStopsAtItsBatchAndResumesToTheWholeFile) {
+  const auto dir = testing::makeScratchDir("runner_interrupt");
+  const ResolvedStudy whole = resolveText(dir, kStudy);
+  runStudy(whole, runAnalytic, makeOptions(dir / "reference.h5", 1));
+  installInterruptHandler();
+  std::atomic<int> runs{0};
+  const auto interrupting = [&](const ModelConfig& config) {
+    if (++runs == 3) raise(SIGINT);
+    return runAnalytic(config);
+  };
+  StudyStream stream(readStudyFile(dir / "study.toml"));
+  CountingSource counting(stream);
+  StudyOptions batches = makeOptions(dir / "interrupted.h5", 1);
+  batches.batch_cases = 4;
+  const StudyReport report = runStudy(counting, interrupting, batches);
+  clearInterruptRequest();
+  EXPECT_TRUE(report.interrupted);
+  EXPECT_EQ(runs.load(), 3);
+  EXPECT_EQ(counting.resolved.load(), 4u) << "a batch of 4 was resolved, and no more";
+  const ResultsContents interrupted = readResultsFile(dir / "interrupted.h5");
+  EXPECT_TRUE(interrupted.info.finished_utc.empty());
+  ASSERT_EQ(interrupted.rows.size(), 9u);
+  std::size_t complete = 0;
+  for (const auto& [id, stored] : interrupted.cases) complete += stored.complete ? 1 : 0;
+  EXPECT_EQ(complete, 3u);
+  EXPECT_FALSE(interrupted.rows[3].hash.empty()) << "resolved in the first batch";
+  EXPECT_EQ(interrupted.rows[3].status, CaseStatus::Pending);
+  EXPECT_TRUE(interrupted.rows[4].hash.empty()) << "in a batch not reached";
+  EXPECT_EQ(interrupted.rows[8].id, "c0007");
+
+  StudyOptions resume = makeOptions(dir / "interrupted.h5", 2);
+  resume.resume = true;
+  resume.batch_cases = 3;
+  StudyStream again(readStudyFile(dir / "study.toml"));
+  const StudyReport resumed = runStudy(again, runAnalytic, resume);
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(resumed.kept_count, 3u);
+  EXPECT_EQ(resumed.summary.outcomes.size(), 6u);
+  testing::expectSameStudy(readResultsFile(dir / "reference.h5"),
+                           readResultsFile(dir / "interrupted.h5"));
+}
+
+// A study of 10^6 cases (1000 x 1000): every row is written at once, unresolved, and the run
+// holds one batch of resolved models at a time. Ctrl-C as the fifth case runs stops it after
+// its batch.
+TEST(StudyRunnerTest, MillionCaseStudyResolvesOneBatchAtATime) {
+  const auto dir = testing::makeScratchDir("runner_million");
+  std::string text = "name = \"million\"\n[[axis]]\nkey = \"design.insert.tilt_deg\"\n";
+  text += "range = { start = 0, stop = 9.99, step = 0.01 }\n";
+  text += "[[axis]]\nkey = \"design.insert.pivot_ml_mm\"\n";
+  text += "range = { start = -4.995, stop = 4.995, step = 0.01 }\n";
+  std::ofstream(dir / "million.toml") << text;
+  StudyStream stream(readStudyFile(dir / "million.toml"));
+  ASSERT_EQ(stream.size(), 1000000u);
+  CountingSource counting(stream);
+  installInterruptHandler();
+  std::atomic<int> runs{0};
+  const auto interrupting = [&](const ModelConfig& config) {
+    if (++runs == 5) raise(SIGINT);
+    return runAnalytic(config);
+  };
+  StudyOptions options = makeOptions(dir / "million.h5", 2);
+  const StudyReport report = runStudy(counting, interrupting, options);
+  clearInterruptRequest();
+  EXPECT_TRUE(report.interrupted);
+  EXPECT_EQ(report.case_count, 1000000u);
+  const std::size_t batch = resolveBatchSize(options);
+  EXPECT_EQ(counting.resolved.load(), batch) << "only the first batch was resolved";
+  EXPECT_EQ(report.summary.outcomes.size(), batch);
+  EXPECT_GE(runs.load(), 5);
+  EXPECT_LE(runs.load(), 6) << "a case started after Ctrl-C (one may have been starting)";
+  hid_t file = H5Fopen((dir / "million.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  EXPECT_EQ(h5::countTableRows(file, "cases"), 1000000u);
+  H5Fclose(file);
 }
 
 }  // namespace

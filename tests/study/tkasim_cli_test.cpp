@@ -223,7 +223,8 @@ TEST(TkasimCliTest, KilledStudyResumesToTheUninterruptedResult) {
   // Kill the second run as soon as its file holds a finished case.
   const Process killed =
       startTkasim({"study", "tiny.toml", "-o", "killed.h5", "--threads", "2"}, dir, "killed");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(4);
+  const auto deadline =
+      std::chrono::steady_clock::now() + testing::scaleTestTime(std::chrono::minutes(4));
   std::size_t complete_before_kill = 0;
   int status = 0;
   bool ended_early = false;
@@ -269,6 +270,90 @@ TEST(TkasimCliTest, KilledStudyResumesToTheUninterruptedResult) {
   const ResultsContents completed = readResultsFile(dir / "killed.h5");
   EXPECT_FALSE(completed.info.finished_utc.empty());
   testing::expectSameStudy(expected, completed);
+}
+
+// 10^6 cases (1000 x 1000) of short bends, as `tkasim study` streams them (study_runner.hpp).
+std::string makeMillionCaseStudy() {
+  return "name = \"million\"\n[activity]\nduration_s = 1.5\n[[axis]]\n"
+         "key = \"design.insert.tilt_deg\"\nrange = { start = 0, stop = 9.99, step = 0.01 }\n"
+         "[[axis]]\nkey = \"design.insert.pivot_ml_mm\"\n"
+         "range = { start = -4.995, stop = 4.995, step = 0.01 }\n";
+}
+
+// The peak resident memory of a running process (VmHWM of /proc/PID/status), in bytes.
+double readPeakMemory(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) * 1024;
+  }
+  return -1;
+}
+
+// Waits (scaled by TKASIM_TEST_TIME_SCALE) until `done` or the process ends; false if it ended
+// or the time ran out.
+template <class Done>
+bool waitWhileRunning(const Process& process, std::chrono::seconds limit, Done done) {
+  const auto deadline = std::chrono::steady_clock::now() + testing::scaleTestTime(limit);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (done()) return true;
+    int status = 0;
+    if (waitpid(process.pid, &status, WNOHANG) == process.pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+// Issue 19: a study of 10^6 cases starts its first cases without resolving the others (one
+// batch of models, ~21 KB each, not 21 GB of them), and Ctrl-C then stops it with exit code 130
+// and the command that resumes it; the file lists every case.
+TEST(TkasimCliTest, MillionCaseStudyStartsInBoundedMemoryAndStopsOnCtrlC) {
+  ASSERT_TRUE(kNoFileLocking);
+  const auto dir = testing::makeScratchDir("cli_million");
+  std::ofstream(dir / "million.toml") << makeMillionCaseStudy();
+  const Process process =
+      startTkasim({"study", "million.toml", "-o", "million.h5", "--threads", "1"}, dir, "million");
+  // The progress line of the first stored case (reading the 10^6 rows of a file being written
+  // would take longer than a case).
+  const bool started = waitWhileRunning(process, std::chrono::minutes(4), [&] {
+    return readText(process.err).find("[1/1000000] c0000") != std::string::npos;
+  });
+  const double peak_bytes = readPeakMemory(process.pid);
+  kill(process.pid, SIGINT);
+  const int code = waitFor(process);
+  ASSERT_TRUE(started) << readText(process.err);
+  EXPECT_EQ(code, 130) << readText(process.err);
+  // The 10^6 rows of /cases (~0.4 KB each as the runner holds them; 0.41 GB in all, measured in
+  // the optimised build) and one batch of models, not the 21 GB of every model; ASan adds its own.
+  EXPECT_GT(peak_bytes, 0);
+  EXPECT_LT(peak_bytes, 2.5e9) << "peak resident memory when the first case was stored";
+  const std::string err = readText(process.err);
+  EXPECT_NE(err.find("million: 1000000 cases"), std::string::npos) << err;
+  EXPECT_NE(err.find("tkasim study million.toml -o million.h5 --resume"), std::string::npos) << err;
+  const ResultsContents contents = readResultsFile(dir / "million.h5", false);
+  EXPECT_EQ(contents.rows.size(), 1000000u);
+  EXPECT_GE(countComplete(contents), 1u);
+  EXPECT_EQ(contents.rows.back().id, "c999999");
+}
+
+// Ctrl-C while the 10^6 cases are still being made (before any file exists): exit code 130 at
+// once, nothing written.
+TEST(TkasimCliTest, CtrlCWhileAMillionCasesAreMadeWritesNothing) {
+  const auto dir = testing::makeScratchDir("cli_million_expansion");
+  std::ofstream(dir / "million.toml") << makeMillionCaseStudy();
+  const Process process =
+      startTkasim({"study", "million.toml", "-o", "million.h5"}, dir, "expansion");
+  // The count is printed once the handler is installed, before the cases are made.
+  const bool counted = waitWhileRunning(process, std::chrono::minutes(1), [&] {
+    return readText(process.err).find("1000000 cases") != std::string::npos;
+  });
+  kill(process.pid, SIGINT);
+  const int code = waitFor(process, std::chrono::seconds(60));
+  ASSERT_TRUE(counted) << readText(process.err);
+  EXPECT_EQ(code, 130) << readText(process.err);
+  EXPECT_NE(readText(process.err).find("nothing was written"), std::string::npos)
+      << readText(process.err);
+  EXPECT_FALSE(std::filesystem::exists(dir / "million.h5"));
 }
 
 }  // namespace
