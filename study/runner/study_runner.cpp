@@ -269,6 +269,8 @@ class StudyRun {
   std::optional<ProgressReporter> progress_;
   std::size_t stored_ = 0;  // cases the writer has stored
   std::size_t to_run_ = 0;  // cases handed to the runner
+  // cases to run: of the shard, but those the file being completed holds finished
+  std::size_t expected_ = 0;
 };
 
 // Every case's row as the table first holds it, one case at a time (a study's cases are not
@@ -394,9 +396,10 @@ void StudyRun::runBatch(std::size_t first, std::vector<ResolvedCase> cases) {
   } catch (const std::exception& error) {
     throw std::runtime_error(
         "writing " + options_.output.string() + " failed after " +
-        std::to_string(stored_ + queue.storedCount()) + " of the " + std::to_string(to_run_) +
-        " cases handed to the runner were stored (they are kept: free space, then run the same "
-        "command with --resume): " +
+        std::to_string(stored_ + queue.storedCount()) + " of the " +
+        std::to_string(std::max(expected_, to_run_)) +
+        " cases to run were stored (they are kept: free space, then run the same command with "
+        "--resume): " +
         error.what());
   }
   for (std::size_t slot = 0; slot < to_run.size(); ++slot) {
@@ -419,14 +422,14 @@ StudyReport StudyRun::run() {
   }
   report_.interrupted = !makeRows();
   if (report_.interrupted) return report_;
-  std::size_t expected = report_.case_count;
+  expected_ = report_.case_count;
   if (existing_) {
     showStoredOutcomes();
     for (std::size_t i = 0; i < count; ++i) {
-      expected -= inShard(i) && isFinished(rows_[i].status) ? 1 : 0;
+      expected_ -= inShard(i) && isFinished(rows_[i].status) ? 1 : 0;
     }
   }
-  if (!options_.executor) progress_.emplace(expected, options_.progress);  // else its own
+  if (!options_.executor) progress_.emplace(expected_, options_.progress);  // else its own
   const std::size_t batch = resolveBatchSize(options_);
   for (std::size_t first = 0; first < count; first += std::min(batch, count - first)) {
     std::vector<ResolvedCase> cases;
