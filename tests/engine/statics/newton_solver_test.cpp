@@ -139,13 +139,13 @@ TEST(NewtonSolver, FrictionOfAPlateAtRestDoesNotHoldItAgainstTheSpring) {
   // is zero, so the equilibrium is the frictionless one (the quasi-static solver's choice).
   const double alpha = units::kDeg * 20;
   BlockOnSlope frictionless(alpha, 0.0, true), rough(alpha, 0.8, true);
-  NewtonSolver newton;
+  // Solved the same way: a solver each (one solver carries its trust region into the next solve).
+  NewtonSolver first, second;
   Eigen::VectorXd a = frictionless.calcExactEquilibrium(), b = a;
   a(0) += 0.003;
   b(0) += 0.003;
-  ASSERT_TRUE(newton.solve(frictionless, a).converged);
-  newton.forgetJacobian();
-  ASSERT_TRUE(newton.solve(rough, b).converged);
+  ASSERT_TRUE(first.solve(frictionless, a).converged);
+  ASSERT_TRUE(second.solve(rough, b).converged);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-12);
 }
 
