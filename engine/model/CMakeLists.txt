@@ -7,6 +7,8 @@ tkasim_engine_library(model DEPS common geometry contact dynamics PRIVATE_DEPS d
   knee_model_builder.cpp
   ligament.cpp
   muscle.cpp
+  muscle_curves.cpp
+  muscle_hill.cpp
   model_config.cpp
   model_defaults.cpp
   model_registry.cpp

@@ -21,6 +21,7 @@
 #include "engine/model/ligament.hpp"
 #include "engine/model/model_params.hpp"
 #include "engine/model/muscle.hpp"
+#include "engine/model/muscle_hill.hpp"
 
 namespace tkasim {
 
@@ -131,6 +132,17 @@ struct KneeModel {
   double quad_wrap_onset = 0, quad_wrap_blend = 0;  // [rad]
   double rf_vi_share = 0;                           // RF/VI share of the total quadriceps force
   double quad_max_force = 0, hamstrings_force = 0;  // [N]
+  // muscles.hamstrings_model = "hill" (engine/MODEL.md section 6): the Hill heads, each a line
+  // from its origin (on the femur, or on the pelvis: origin_on_pelvis) to its insertion on the
+  // tibia, at activation hill_activation, instead of the constant hamstrings_force.
+  struct HillHead {
+    MuscleLine line;
+    bool origin_on_pelvis = false;
+    double path_beyond_insertion = 0;  // [m], added to |O - I|
+    HillMuscle muscle;
+  };
+  std::vector<HillHead> hill_heads;
+  double hill_activation = 0;
 
   // Controller (SI): F = F_I + kp (w - w_d) + kd (a_est - a_d), dF_I/dt = ki (w - w_d).
   double kp = 0, ki = 0, kd = 0, derivative_filter = 0.01;

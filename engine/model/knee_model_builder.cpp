@@ -171,11 +171,28 @@ KneeModel KneeModel::build(const ModelParams& p) {
   m.rf_vi_share = mu.rf_vi.max_force_N / quadSum;
   m.quad_max_force = mu.quadriceps_max_force_N;
   m.hamstrings_force = mu.hamstrings_force_N;
+  m.hill_activation = mu.hill_activation;
+  // dm.osim's ActiveForceLengthCurve minimum_value, the same for every muscle (OpenSim's
+  // default is 0.1).
+  constexpr double kDmActiveMinimum = 0;
+  if (mu.hamstrings_model == "hill") {
+    m.hamstrings_force = 0;
+    for (const HillMuscleParams* h : {&mu.bflh, &mu.bfsh, &mu.semimem, &mu.semiten}) {
+      const HillMuscleParameters hp{h->max_isometric_force_N, h->optimal_fiber_length_mm * kMm,
+                                    h->tendon_slack_length_mm * kMm,
+                                    units::degToRad(h->pennation_at_optimal_deg), kDmActiveMinimum};
+      m.hill_heads.push_back({{mm(h->origin_mm), mm(h->insertion_mm)},
+                              h->origin_body == "pelvis",
+                              h->path_beyond_insertion_mm * kMm,
+                              HillMuscle(hp)});
+    }
+  }
   if (m.passive_flexion) {
     const double act = p.activity.passive_muscle_activation;
     m.passive_quadriceps_force = act * quadSum;
     m.passive_vm_share = mu.vm.max_force_N / (mu.vm.max_force_N + mu.vl.max_force_N);
-    m.hamstrings_force = act * mu.hamstrings.max_force_N;
+    if (m.hill_heads.empty()) m.hamstrings_force = act * mu.hamstrings.max_force_N;
+    m.hill_activation = act;
     m.flexion_servo_stiffness = p.activity.flexion_servo_stiffness_Nm_per_deg / kDeg;
     m.flexion_servo_damping = p.activity.flexion_servo_damping_Nm_s_per_deg / kDeg;
   }

@@ -226,6 +226,27 @@ void validateModelConfig(const ModelConfig& m, const std::string& file) {
         "a free tibia (tibia_axial = \"free\") needs the dynamic solver: the "
         "quasi-static one holds the tibia as prescribed",
         file, 0, "activity.tibia_axial");
+  if (m.muscles.hamstrings_model == "hill") {
+    const std::pair<const char*, const HillMuscleParams*> heads[] = {
+        {"bflh", &m.muscles.bflh},
+        {"bfsh", &m.muscles.bfsh},
+        {"semimem", &m.muscles.semimem},
+        {"semiten", &m.muscles.semiten}};
+    for (const auto& [name, h] : heads) {
+      const std::string key = std::string("muscles.") + name + ".";
+      if (!(h->max_isometric_force_N > 0))
+        throw InputError(
+            "a Hill head needs max_isometric_force_N > 0 (hamstrings_model = \"hill\")", file, 0,
+            key + "max_isometric_force_N");
+      if (!(h->optimal_fiber_length_mm > 0))
+        throw InputError(
+            "a Hill head needs optimal_fiber_length_mm > 0 (hamstrings_model = \"hill\")", file, 0,
+            key + "optimal_fiber_length_mm");
+      if (h->origin_mm == h->insertion_mm)
+        throw InputError("a Hill head's origin and insertion coincide", file, 0,
+                         key + "insertion_mm");
+    }
+  }
   for (const auto& [name, pair] : m.contact) {
     if (pair.cloud.empty() || pair.surface.empty())
       throw InputError("a contact pair needs a cloud and a surface", file, 0, "contact." + name);

@@ -157,6 +157,23 @@ struct MuscleParams {
   double max_force_N = 0;
 };
 
+// A Hill-type muscle of the hamstrings (engine/model/muscle_hill.hpp; dm.osim's
+// Millard2012EquilibriumMuscle parameters), from an origin on the femur or the pelvis to an
+// insertion on the tibia. "pelvis": the point is fixed in a pelvis whose axes are the ground's
+// and whose origin follows the femoral head (the squat's upright pelvis; the femur takes the pull
+// at the hip centre), or, in a passive flexion, rigid with the femur (OpenSim-JAM's supine leg:
+// the hip is locked).
+struct HillMuscleParams {
+  Vec3mm origin_mm{};                   // femoral frame (the pelvis's point at hip angles 0)
+  std::string origin_body = "femur";    // "femur" or "pelvis"
+  Vec3mm insertion_mm{};                // tibial frame
+  double path_beyond_insertion_mm = 0;  // the path's further length fixed on the tibia
+  double max_isometric_force_N = 0;
+  double optimal_fiber_length_mm = 0;
+  double tendon_slack_length_mm = 0;
+  double pennation_at_optimal_deg = 0;
+};
+
 struct MusclesParams {
   MuscleParams vm{{10, 180, -15}, {3, 18, -8}, 1444};
   MuscleParams vl{{8, 240, 20}, {3, 18, 8}, 2255};
@@ -168,7 +185,12 @@ struct MusclesParams {
   double wrap_radius_mm = 34;
   double wrap_onset_deg = 0;  // the path may wrap beyond this flexion (blended over wrap_blend_deg)
   double wrap_blend_deg = 20;
-  double hamstrings_force_N = 100;       // constant force
+  double hamstrings_force_N = 100;  // constant force
+  // "constant": the hamstrings line above at hamstrings_force_N; "hill": the four Hill heads
+  // below at activation hill_activation (passive flexion: activity.passive_muscle_activation).
+  std::string hamstrings_model = "constant";
+  double hill_activation = 0.0357;  // 100 N (the constant force) / 2801 N (the heads' F_max)
+  HillMuscleParams bflh, bfsh, semimem, semiten;
   double quadriceps_max_force_N = 7200;  // eccentric: ~1.3 x the isometric sum 5572 N
 };
 

@@ -267,6 +267,31 @@ void addMuscle(Builder& f, const std::string& p, const Access<MuscleParams>& m,
         "maximum isometric force (Lenhart 2015)");
 }
 
+void addHillMuscle(Builder& f, const std::string& p, const Access<HillMuscleParams>& m,
+                   const std::string& name) {
+  f.vec(p + "origin_mm", m / &HillMuscleParams::origin_mm, "mm",
+        name + ": origin, femoral frame (a pelvic origin at hip angles 0)");
+  f.text(p + "origin_body", m / &HillMuscleParams::origin_body, {"femur", "pelvis"},
+         name +
+             ": the body of the origin (pelvis: upright, following the femoral head; rigid "
+             "with the femur in a passive flexion)");
+  f.vec(p + "insertion_mm", m / &HillMuscleParams::insertion_mm, "mm",
+        name + ": insertion on the tibia, tibial frame (the path's first tibial point)");
+  f.num(p + "path_beyond_insertion_mm", m / &HillMuscleParams::path_beyond_insertion_mm, "mm", 0,
+        1000,
+        name +
+            ": length of the path's further points on the tibia (dm.osim), added to the "
+            "line's length");
+  f.num(p + "max_isometric_force_N", m / &HillMuscleParams::max_isometric_force_N, "N", 0, 1e5,
+        name + ": maximum isometric force (dm.osim)");
+  f.num(p + "optimal_fiber_length_mm", m / &HillMuscleParams::optimal_fiber_length_mm, "mm", 0,
+        1000, name + ": optimal fibre length (dm.osim)");
+  f.num(p + "tendon_slack_length_mm", m / &HillMuscleParams::tendon_slack_length_mm, "mm", 0, 1000,
+        name + ": tendon slack length (dm.osim)");
+  f.num(p + "pennation_at_optimal_deg", m / &HillMuscleParams::pennation_at_optimal_deg, "deg", 0,
+        80, name + ": pennation angle at optimal fibre length (dm.osim)");
+}
+
 enum class EntryMap { None, Ligaments, Contact };
 
 struct Registry {
@@ -385,6 +410,16 @@ void addFixedFields(Builder& f) {
         "flexion range over which the wrap engages, centred on the onset");
   f.num("muscles.hamstrings_force_N", mu / &MusclesParams::hamstrings_force_N, "N", 0, 1e4,
         "constant hamstrings force");
+  f.text("muscles.hamstrings_model", mu / &MusclesParams::hamstrings_model, {"constant", "hill"},
+         "hamstrings: constant (hamstrings_force_N along muscles.hamstrings) or hill (the four "
+         "Hill-type heads bflh, bfsh, semimem, semiten: engine/MODEL.md section 6)");
+  f.num("muscles.hill_activation", mu / &MusclesParams::hill_activation, "1", 0, 1,
+        "activation of the Hill hamstrings outside a passive flexion (default: the constant "
+        "force's 100 N over the dm.osim heads' 2801 N maximum)");
+  addHillMuscle(f, "muscles.bflh.", mu / &MusclesParams::bflh, "biceps femoris long head");
+  addHillMuscle(f, "muscles.bfsh.", mu / &MusclesParams::bfsh, "biceps femoris short head");
+  addHillMuscle(f, "muscles.semimem.", mu / &MusclesParams::semimem, "semimembranosus");
+  addHillMuscle(f, "muscles.semiten.", mu / &MusclesParams::semiten, "semitendinosus");
   f.num("muscles.quadriceps_max_force_N", mu / &MusclesParams::quadriceps_max_force_N, "N", 1, 1e5,
         "cap of the controller's quadriceps force (default: 1.3 x the isometric sum of the heads, "
         "since the quadriceps work eccentrically in a bend)");

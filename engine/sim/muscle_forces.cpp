@@ -1,4 +1,4 @@
-// Stage 4 of knee_stages.hpp: quadriceps heads and hamstrings.
+// Stage 4 of knee_stages.hpp: quadriceps heads and hamstrings (constant, or Hill heads).
 #include "engine/sim/knee_stages.hpp"
 
 namespace tkasim {
@@ -30,6 +30,24 @@ void calcMuscleForces(const KneeModel& m, const MuscleDrive& drive, KneeData& da
     const Vec3 dir = calcHamstringsDirection(O, I);
     onFemur.addForceAt(m.hamstrings_force * dir, O, femur.X_WB.p);
     data.wrenchOf(BodyId::Tibia).addForceAt(-m.hamstrings_force * dir, I, tibia.X_WB.p);
+  }
+  // Hill heads: a pelvic origin follows the femoral head with the ground's axes (the squat's
+  // upright pelvis, which passes the pull to the femur at the hip centre; its moment goes to
+  // the prescribed pelvis, as the hip extensors'), or in a passive flexion is rigid with the
+  // femur (the locked hip of OpenSim-JAM's supine leg).
+  const Vec3 hip_W = femur.X_WB * m.hip_F;
+  for (const KneeModel::HillHead& head : m.hill_heads) {
+    const bool pelvic = head.origin_on_pelvis && !m.passive_flexion;
+    const Vec3 O = pelvic ? Vec3(hip_W + (head.line.origin_F - m.hip_F))
+                          : Vec3(femur.X_WB * head.line.origin_F);
+    const Vec3 I = tibia.X_WB * head.line.insertion_B;
+    const double force =
+        head.muscle.calcState((I - O).norm() + head.path_beyond_insertion, m.hill_activation).force;
+    data.hamstrings_force += force;
+    if (!(force > 0)) continue;
+    const Vec3 dir = calcHamstringsDirection(O, I);
+    onFemur.addForceAt(force * dir, pelvic ? hip_W : O, femur.X_WB.p);
+    data.wrenchOf(BodyId::Tibia).addForceAt(-force * dir, I, tibia.X_WB.p);
   }
 }
 

@@ -153,5 +153,22 @@ TEST(ModelConfig, ImportedGeometryRoundTripsAndReplacesGeneratedGeometry) {
   EXPECT_NE(e.find("geometry.surfaces.insert.medial_plateau"), std::string::npos) << e;
 }
 
+TEST(ModelConfig, HillHamstringsWithoutHeadsNameTheMissingKey) {
+  const std::string e = errorOf("[muscles]\nhamstrings_model = \"hill\"\n");
+  EXPECT_NE(e.find("bad.toml:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("muscles.bflh.max_isometric_force_N"), std::string::npos) << e;
+}
+
+TEST(ModelConfig, BadOriginBodyAndModelNameTheirLineAndKey) {
+  std::string e = errorOf("[muscles]\nbflh.origin_body = \"hip\"\n");
+  EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("muscles.bflh.origin_body"), std::string::npos) << e;
+  e = errorOf("[muscles]\n\nhamstrings_model = \"hil\"\n");
+  EXPECT_NE(e.find("bad.toml:3"), std::string::npos) << e;
+  e = errorOf("[muscles]\nsemiten.optimal_fiber_length_mm = -1\n");
+  EXPECT_NE(e.find("bad.toml:2"), std::string::npos) << e;
+  EXPECT_NE(e.find("muscles.semiten.optimal_fiber_length_mm"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace tkasim
