@@ -97,6 +97,12 @@ class ModelGenerator {
       if (ligament.origin_body == ligament.insertion_body) ligament.insertion_body = "tibia";
       if (ligament.origin_body == ligament.insertion_body) ligament.origin_body = "femur";
     }
+    for (HillMuscleParams* h :
+         {&m.muscles.bflh, &m.muscles.bfsh, &m.muscles.semimem, &m.muscles.semiten}) {
+      if (!(h->max_isometric_force_N > 0)) h->max_isometric_force_N = 1;
+      if (!(h->optimal_fiber_length_mm > 0)) h->optimal_fiber_length_mm = 1;
+      if (h->origin_mm == h->insertion_mm) h->insertion_mm[0] += 1;
+    }
     ActivityParams& a = m.activity;
     if (a.kind == "deep_knee_bend" && !(a.end_flexion_deg > a.start_flexion_deg)) {
       a.start_flexion_deg = 5, a.end_flexion_deg = 120;
