@@ -162,8 +162,9 @@ TEST(QuasiStatic, DmStartPoseIsBalancedAfterTheDynamicRelaxation) {
   for (double r : series(run, "equilibrium_residual"))
     EXPECT_LE(r, config.activity.quasi_static_tolerance_N);
   // The relaxation's equilibrium, not the stalled one (139 N): the quadriceps hold the flexion
-  // moment of half the body weight at 5 deg with about 245 N.
-  EXPECT_GT(series(run, "quadriceps_force").front(), 200);
+  // moment of half the body weight at 5 deg with about 189 N (the dynamic hold's 189.1 N; 245 N
+  // with the constant 100 N hamstrings before dm.osim's Hill heads, 49.6 N there).
+  EXPECT_GT(series(run, "quadriceps_force").front(), 170);
 }
 
 // The value of a dynamic run's channel at `flexion`, interpolated at its first crossing in the
