@@ -60,8 +60,9 @@ std::vector<double> calcBundleLengths(const KneeModel& model, const BodyMotion& 
 // 4. Muscles (muscle.hpp): the quadriceps force of the drive split between the heads, each
 // pulling the patella at its insertion along its direction (blended over the femoral wrap
 // cylinder by the wrap weight at the knee flexion) and the femur opposite at the same point;
-// the hamstrings' constant force between femur (origin) and tibia (insertion). Heads with no
-// force apply nothing.
+// the hamstrings' constant force between femur (origin) and tibia (insertion), or the Hill
+// heads' length-dependent forces (muscle_hill.hpp; a pelvic origin passes its pull to the femur
+// at the hip centre, engine/MODEL.md section 6). Heads with no force apply nothing.
 void calcMuscleForces(const KneeModel& model, const MuscleDrive& drive, KneeData& data);
 
 // 5. External loads: the hip spring-damper standing for the other leg acts on the femur at the
