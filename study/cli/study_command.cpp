@@ -120,8 +120,8 @@ int runStudyCommand(const StudyCommandOptions& options, CaseSource& source,
     } else {
       std::fprintf(stderr,
                    "tkasim: interrupted before the first case ran; nothing was written. Start "
-                   "again with:\n  tkasim study %s -o %s\n",
-                   options.study_file.c_str(), output.c_str());
+                   "again with:\n  tkasim study %s -o %s%s\n",
+                   options.study_file.c_str(), output.c_str(), resume ? " --resume" : "");
     }
     return kExitInterrupted;
   }

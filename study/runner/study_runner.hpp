@@ -82,8 +82,9 @@ struct StudyReport {
   bool allCompleted() const { return failures.empty(); }
 };
 
-// The study's cases as the runner takes them, and the function that runs case i of them
-// (run_case on its model): what runStudy runs, and what every rank of an MPI study builds.
+// A study resolved whole as the runner takes its cases, and the function that runs case i of
+// them (run_case on its model): what every rank of an MPI study builds (rank 0's runStudy hands
+// out the same jobs, in one batch).
 struct StudyCases {
   std::vector<CaseJob> jobs;
   JobFunction run_job;     // refers to the study and run_case, which must outlive it
