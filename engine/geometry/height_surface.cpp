@@ -49,23 +49,25 @@ constexpr Binomials kBinomials;
 
 // Taylor coefficients a_kl of h about the normalised point (s0, t0), in the same (k, l) order
 // as the polynomial's: h(s0 + ds, t0 + dt) = sum a_kl ds^k dt^l exactly, with
-//   a_kl = sum_{i >= k, j >= l} c_ij C(i, k) C(j, l) s0^(i-k) t0^(j-l).
-void calcTaylorCoefficients(const BivariatePolynomial& h, double s0, double t0, double* a) {
-  const int n = h.degree();
-  const std::vector<double>& c = h.coefficients();
-  auto index = [n](int i, int j) { return i * (n + 1) - i * (i - 1) / 2 + j; };
-  double s0pow[13], t0pow[13];
-  s0pow[0] = t0pow[0] = 1.0;
-  for (int q = 1; q <= n; ++q) s0pow[q] = s0pow[q - 1] * s0, t0pow[q] = t0pow[q - 1] * t0;
-  for (int k = 0; k <= n; ++k) {
-    for (int l = 0; k + l <= n; ++l) {
+//   a_kl = sum_{i >= k, j >= l} c_ij C(i, k) C(j, l) s0^(i-k) t0^(j-l),
+// as two one-dimensional shifts (O(n^3) instead of O(n^4)): first in s for each power of t,
+//   b_kj = sum_{i >= k} c_ij C(i, k) s0^(i-k)        (shared by a column of cells),
+// then in t for each power of ds, a_kl = sum_{j >= l} b_kj C(j, l) t0^(j-l).
+// shiftAxis does either: along the first index (i, the power of s) or the second (j, of t).
+int termIndex(int n, int i, int j) {
+  return i * (n + 1) - i * (i - 1) / 2 + j;
+}
+void shiftAxis(int n, const double* in, double x0, bool first_index, double* out) {
+  double x0pow[13];
+  x0pow[0] = 1.0;
+  for (int q = 1; q <= n; ++q) x0pow[q] = x0pow[q - 1] * x0;
+  // (p, q): p the shifted index, q the other one
+  auto at = [&](int p, int q) { return first_index ? termIndex(n, p, q) : termIndex(n, q, p); };
+  for (int p = 0; p <= n; ++p) {
+    for (int q = 0; p + q <= n; ++q) {
       double sum = 0.0;
-      for (int i = k; i <= n; ++i) {
-        const double si = kBinomials.c[i][k] * s0pow[i - k];
-        for (int j = l; i + j <= n; ++j)
-          sum += c[index(i, j)] * si * kBinomials.c[j][l] * t0pow[j - l];
-      }
-      a[index(k, l)] = sum;
+      for (int r = p; r + q <= n; ++r) sum += in[at(r, q)] * kBinomials.c[r][p] * x0pow[r - p];
+      out[at(p, q)] = sum;
     }
   }
 }
@@ -111,9 +113,12 @@ void HeightSurface::buildBoundGrid() {
   double dsPow[13], dtPow[13];  // half cell sizes in normalised units, to the powers 0..n
   dsPow[0] = dtPow[0] = 1.0;
   for (int q = 1; q <= n; ++q) dsPow[q] = dsPow[q - 1] * ds, dtPow[q] = dtPow[q - 1] * dt;
-  double a[kMaxTerms];
+  double a[kMaxTerms], b[kMaxTerms];
   heightBound_ = -INFINITY;
   for (int i = 0; i < cells; ++i) {
+    const double uLo = gridLo_.x() + cellSize.x() * i;  // the cells' lo.x() of this column
+    const double uMid = 0.5 * (uLo + (uLo + cellSize.x()));
+    shiftAxis(n, height_.coefficients().data(), (uMid - centre.x()) / scale.x(), true, b);
     for (int j = 0; j < cells; ++j) {
       BoundCell& cell = cells_[i * cells + j];
       const Vec2 lo = gridLo_ + Vec2(cellSize.x() * i, cellSize.y() * j);
@@ -136,9 +141,8 @@ void HeightSurface::buildBoundGrid() {
         cell.edge_clearance = std::min(cell.edge_clearance, hull_.calcInsideDistance(p));
       if (!cell.inside_hull) cell.edge_clearance = std::min(cell.edge_clearance, 0.0);
 
-      const Vec2 mid = 0.5 * (lo + hi);
-      const double s0 = (mid.x() - centre.x()) / scale.x(), t0 = (mid.y() - centre.y()) / scale.y();
-      calcTaylorCoefficients(height_, s0, t0, a);
+      const Vec2 mid(uMid, 0.5 * (lo.y() + hi.y()));
+      shiftAxis(n, b, (mid.y() - centre.y()) / scale.y(), false, a);
       double remainder = 0.0;  // bound of the terms of order >= 2 over the cell
       int q = 0;
       for (int k = 0; k <= n; ++k) {
