@@ -145,6 +145,7 @@ ContactPairResult evaluateContactPair(const PointCloud& cloud, const HeightSurfa
       double weight = 1.0;  // hull-edge taper of the point's area
       const HeightSurface::BoundCell* cell = surface.findBoundCell(u, v);
       if (cell && y > cell->a + cell->b_u * u + cell->b_v * v) continue;  // above h in this cell
+      if (!cell && surface.isBeyondHull(u, v)) continue;  // hull.contains would be false
       if (!cell || cell->edge_clearance < taper) {
         const Vec2 p(u, v);
         if ((!cell || !cell->inside_hull) && !hull.contains(p)) continue;

@@ -33,6 +33,24 @@ double calcSampledHeightBound(const BivariatePolynomial& h, const ConvexHull& hu
   return bound + maxSlope * 0.5 * cell.norm() + 1e-6;
 }
 
+constexpr double kReachPad = 1e-10;  // [m] isBeyondHull's rounding pad
+
+// How far beyond the hull a point that contains() accepts can lie [m]: the polygon grown by
+// the tolerance t moves its vertex between edges with unit normals n1, n2 by
+// t |n1 + n2| / (1 + n1 . n2) = t / cos(phi / 2), phi the angle between the normals.
+double calcToleranceReach(const ConvexHull& hull) {
+  const std::vector<Vec2>& hv = hull.vertices();
+  const std::size_t n = hv.size();
+  double reach = kHullTol;
+  for (std::size_t e = 0; e < n; ++e) {
+    const Vec2 d1 = (hv[e] - hv[(e + n - 1) % n]).normalized();
+    const Vec2 d2 = (hv[(e + 1) % n] - hv[e]).normalized();
+    const double cosPhi = d1.dot(d2);  // the normals turn by the same angle as the edges
+    reach = std::max(reach, kHullTol * std::sqrt(2.0 / std::max(1.0 + cosPhi, 1e-12)));
+  }
+  return reach;
+}
+
 constexpr int kMaxTerms = 91;  // coefficients of a degree-12 polynomial
 
 // Binomial coefficients C(m, k) for m, k <= 12.
@@ -84,6 +102,9 @@ HeightSurface::HeightSurface(std::string name, std::string body, Pose X_BS,
   const Vec2 extent = hull_.calcMax() - hull_.calcMin();
   if (hull_.vertices().size() >= 3 && extent.x() > 0 && extent.y() > 0) {
     buildBoundGrid();
+    const double reach = calcToleranceReach(hull_) + kReachPad;
+    reachLo_ = hull_.calcMin() - Vec2::Constant(reach);
+    reachHi_ = hull_.calcMax() + Vec2::Constant(reach);
   } else {
     heightBound_ = calcSampledHeightBound(height_, hull_);
   }

@@ -15,6 +15,7 @@
 // for every point of the cell. Degenerate hulls (a point or a segment) have no grid.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,15 @@ class HeightSurface {
   double calcHeightAndGradientNormal(double u, double v, Vec3& g_S) const;
   Vec3 calcUnitNormal(double u, double v) const;
 
+  // True when (u, v) is so far outside the hull's box that hull().contains (default tolerance
+  // 1e-9 m) is false: beyond the box grown by the tolerance's reach at the sharpest vertex,
+  // 1e-9 m / cos(phi_max / 2) with phi_max the largest turn between adjacent edge normals, plus
+  // 1e-10 m for rounding. Four comparisons instead of the hull's edge loop, for the points off
+  // the rejection grid (the contact hot path); always false for a degenerate hull.
+  bool isBeyondHull(double u, double v) const {
+    return u < reachLo_.x() || u > reachHi_.x() || v < reachLo_.y() || v > reachHi_.y();
+  }
+
   // The grid cell that holds (u, v), or nullptr when (u, v) is outside the grid (or not finite)
   // or the hull is degenerate; then only hull().contains and heightBound() apply.
   const BoundCell* findBoundCell(double u, double v) const {
@@ -77,6 +87,8 @@ class HeightSurface {
   int gridCells_ = 0;  // 0: no grid
   Vec2 gridLo_ = Vec2::Zero(), gridInvCell_ = Vec2::Zero();
   std::vector<BoundCell> cells_;  // cell (i, j) at i * gridCells_ + j, i along u
+  // isBeyondHull's box [m]
+  Vec2 reachLo_ = Vec2::Constant(-INFINITY), reachHi_ = Vec2::Constant(INFINITY);
 };
 
 }  // namespace tkasim

@@ -140,6 +140,43 @@ TEST(HeightSurface, GridCellBoundsHoldEverywhereAndAgreeWithTheHull) {
   }
 }
 
+// isBeyondHull may only say so where hull().contains (default tolerance) is false: random points
+// around the hull's box and points just outside its vertices along their bisectors (the grown
+// polygon's farthest points), and it must catch the points clearly off the box.
+TEST(HeightSurface, BeyondHullOnlyWhereTheHullRejects) {
+  std::mt19937 rng(5);
+  for (const HeightSurface& surface :
+       {makeWavySurface(), makeDishSurface(0.058, 0.025, 0.018, 20),
+        makeSquareSurface(makeParaboloidPolynomial(INFINITY, Vec2::Zero(), Vec2::Ones()), 0.01)}) {
+    const ConvexHull& hull = surface.hull();
+    const Vec2 lo = hull.calcMin() - Vec2::Constant(0.005),
+               hi = hull.calcMax() + Vec2::Constant(0.005);
+    std::uniform_real_distribution<double> U(lo.x(), hi.x()), V(lo.y(), hi.y());
+    std::vector<Vec2> points;
+    for (int k = 0; k < 200000; ++k) points.emplace_back(U(rng), V(rng));
+    const std::vector<Vec2>& hv = hull.vertices();
+    const std::size_t n = hv.size();
+    for (std::size_t e = 0; e < n; ++e) {  // outward along the bisector of each vertex
+      const Vec2 d1 = (hv[e] - hv[(e + n - 1) % n]).normalized();
+      const Vec2 d2 = (hv[(e + 1) % n] - hv[e]).normalized();
+      const Vec2 out = Vec2(d1.y() + d2.y(), -(d1.x() + d2.x())).normalized();
+      for (double s = 0.0; s < 5e-9; s += 1e-11) points.push_back(hv[e] + s * out);
+    }
+    int beyond = 0;
+    for (const Vec2& p : points) {
+      if (!surface.isBeyondHull(p.x(), p.y())) continue;
+      ++beyond;
+      ASSERT_FALSE(hull.contains(p)) << surface.name() << " at " << p.x() << " " << p.y();
+    }
+    EXPECT_GT(beyond, 20000) << surface.name();
+    EXPECT_TRUE(surface.isBeyondHull(hull.calcMax().x() + 1e-6, 0.5 * (lo.y() + hi.y())));
+    EXPECT_FALSE(surface.isBeyondHull(hull.calcMax().x(), hull.calcMax().y()));
+  }
+  const HeightSurface point("point", "b", Pose::identity(), BivariatePolynomial(0, {0.0}),
+                            ConvexHull::fromPoints({Vec2(0.005, 0.0)}));
+  EXPECT_FALSE(point.isBeyondHull(1.0, 1.0));  // degenerate: contains decides
+}
+
 TEST(HeightSurface, GridIsAbsentOutsideTheBoxAndForDegenerateHulls) {
   const HeightSurface dish = makeDishSurface(0.058, 0.025, 0.018, 20);
   EXPECT_EQ(dish.findBoundCell(0.03, 0.0), nullptr);
