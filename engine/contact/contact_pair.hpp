@@ -5,7 +5,8 @@
 //   2. early rejection: skip when y_S > heightBound (the point is above the whole surface) or
 //      above its grid cell's bound (height_surface.hpp); with `blocks` (cloud_blocks.hpp), whole
 //      blocks of points that clear the bound are skipped before the per-point loop;
-//   3. skip when (u, v) = (x_S, z_S) is outside the hull;
+//   3. skip when (u, v) = (x_S, z_S) is outside the hull (off the grid and beyond the hull's
+//      grown box, HeightSurface::isBeyondHull, without the hull's edge loop);
 //   4. d = h(u, v) - y_S; skip when d <= 0;
 //   5. F = (law normal force along g) + friction (see contact_law.hpp), with the penetration rate
 //      d_dot = -g . v_rel and v_rel the velocity of P on C relative to the coincident point on B;
