@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "engine/common/units.hpp"
 #include "engine/model/model_config.hpp"
@@ -121,6 +123,42 @@ double valueAtFlexion(const RunResult& run, const std::string& name, double flex
   throw std::runtime_error("the dynamic run never reaches " + std::to_string(flexion) + " deg");
 }
 
+// One channel's agreement band: |quasi-static - dynamic| <= absolute + relative x the dynamic
+// run's peak |value| over the compared range (mm or deg; a fraction).
+struct Band {
+  const char* name;
+  double absolute, relative;
+};
+
+// Issue 13's bands (condyle AP 0.5 mm, rotations 0.5 deg, TF and PF forces 5 % of their peak)
+// and the `extra` ones at every quasi-static pose of q with flexion in [from_deg, to_deg],
+// against the dynamic run d interpolated at the same flexion; records each channel's largest
+// difference.
+void expectAgreement(const RunResult& d, const RunResult& q, std::vector<Band> extra,
+                     double from_deg, double to_deg) {
+  std::vector<Band> bands = {{"medial_ap", 0.5, 0},       {"lateral_ap", 0.5, 0},
+                             {"axial_rotation", 0.5, 0},  {"varus_valgus", 0.5, 0},
+                             {"force_tf_total", 0, 0.05}, {"force_pf", 0, 0.05}};
+  bands.insert(bands.end(), extra.begin(), extra.end());
+  const auto& flexion = series(q, "flexion");
+  const auto compared = [&](double f) { return f >= from_deg && f <= to_deg; };
+  for (const Band& band : bands) {
+    double peak = 0, worst = 0;
+    for (double f : flexion)
+      if (compared(f)) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
+    const double tolerance = band.absolute + band.relative * peak;
+    const auto& value = series(q, band.name);
+    for (std::size_t k = 0; k < flexion.size(); ++k) {
+      if (!compared(flexion[k])) continue;
+      const double dynamicValue = valueAtFlexion(d, band.name, flexion[k]);
+      worst = std::max(worst, std::abs(value[k] - dynamicValue));
+      EXPECT_NEAR(value[k], dynamicValue, tolerance) << band.name << " at " << flexion[k] << " deg";
+    }
+    ::testing::Test::RecordProperty(std::string(band.name) + "_largest_difference",
+                                    std::to_string(worst));
+  }
+}
+
 TEST(QuasiStatic, DmAgreesWithASlowDynamicBendOfTheSamePhysics) {
   // Bands (issue 13, stated before the comparison): condyle AP 0.5 mm, rotations 0.5 deg, TF and
   // PF forces 5 % of their peak, over 10-120 deg (issue 13's range; until the trust region was
@@ -142,25 +180,7 @@ TEST(QuasiStatic, DmAgreesWithASlowDynamicBendOfTheSamePhysics) {
   const RunResult d = simulate(dynamic), q = simulate(statics);
   ASSERT_EQ(d.status, RunStatus::Completed) << d.message;
   ASSERT_EQ(q.status, RunStatus::Completed) << q.message;
-  const auto& flexion = series(q, "flexion");
-  struct Band {
-    const char* name;
-    double absolute, relative;  // mm or deg; fraction of the dynamic peak
-  };
-  for (const Band& band :
-       {Band{"medial_ap", 0.5, 0}, Band{"lateral_ap", 0.5, 0}, Band{"axial_rotation", 0.5, 0},
-        Band{"varus_valgus", 0.5, 0}, Band{"force_tf_total", 0, 0.05}, Band{"force_pf", 0, 0.05}}) {
-    double peak = 0;
-    for (double f : flexion)
-      if (f >= 10) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
-    const double tolerance = band.absolute + band.relative * peak;
-    const auto& value = series(q, band.name);
-    for (std::size_t k = 0; k < flexion.size(); ++k) {
-      if (flexion[k] < 10) continue;
-      EXPECT_NEAR(value[k], valueAtFlexion(d, band.name, flexion[k]), tolerance)
-          << band.name << " at " << flexion[k] << " deg";
-    }
-  }
+  expectAgreement(d, q, {}, 10, 120);
 }
 
 TEST(QuasiStatic, DefaultDesignAgreesWithASlowDynamicBend) {
@@ -185,28 +205,7 @@ TEST(QuasiStatic, DefaultDesignAgreesWithASlowDynamicBend) {
   const RunResult d = simulate(dynamic), q = simulate(statics);
   ASSERT_EQ(d.status, RunStatus::Completed) << d.message;
   ASSERT_EQ(q.status, RunStatus::Completed) << q.message;
-  const auto& flexion = series(q, "flexion");
-  struct Band {
-    const char* name;
-    double absolute, relative;  // mm or deg; fraction of the dynamic peak
-  };
-  for (const Band& band :
-       {Band{"medial_ap", 0.5, 0}, Band{"lateral_ap", 0.5, 0}, Band{"axial_rotation", 0.5, 0},
-        Band{"varus_valgus", 0.5, 0}, Band{"force_tf_total", 0, 0.05}, Band{"force_pf", 0, 0.05},
-        Band{"force_cam_posterior", 0, 0.05}}) {
-    double peak = 0, worst = 0;
-    for (double f : flexion)
-      if (f >= 10) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
-    const double tolerance = band.absolute + band.relative * peak;
-    const auto& value = series(q, band.name);
-    for (std::size_t k = 0; k < flexion.size(); ++k) {
-      if (flexion[k] < 10) continue;
-      const double dynamicValue = valueAtFlexion(d, band.name, flexion[k]);
-      worst = std::max(worst, std::abs(value[k] - dynamicValue));
-      EXPECT_NEAR(value[k], dynamicValue, tolerance) << band.name << " at " << flexion[k] << " deg";
-    }
-    RecordProperty(std::string(band.name) + "_largest_difference", std::to_string(worst));
-  }
+  expectAgreement(d, q, {{"force_cam_posterior", 0, 0.05}}, 10, 120);
 }
 
 TEST(QuasiStatic, PassiveFlexionBalancesTheServoAndAgreesWithASlowDynamicOne) {
@@ -228,25 +227,7 @@ TEST(QuasiStatic, PassiveFlexionBalancesTheServoAndAgreesWithASlowDynamicOne) {
   for (double r : series(q, "equilibrium_residual"))
     EXPECT_LE(r, statics.activity.quasi_static_tolerance_N);
   for (double f : series(q, "quadriceps_force")) EXPECT_NEAR(f, 0.02 * (1444 + 2255 + 1873), 1e-9);
-  struct Band {
-    const char* name;
-    double absolute, relative;  // mm or deg; fraction of the dynamic peak
-  };
-  for (const Band& band :
-       {Band{"medial_ap", 0.5, 0}, Band{"lateral_ap", 0.5, 0}, Band{"axial_rotation", 0.5, 0},
-        Band{"varus_valgus", 0.5, 0}, Band{"force_tf_total", 0, 0.05}, Band{"force_pf", 0, 0.05},
-        Band{"flexion_servo_moment", 0, 0.05}}) {
-    double peak = 0;
-    for (double f : flexion)
-      if (f >= 10 && f <= 89) peak = std::max(peak, std::abs(valueAtFlexion(d, band.name, f)));
-    const double tolerance = band.absolute + band.relative * peak;
-    const auto& value = series(q, band.name);
-    for (std::size_t k = 0; k < flexion.size(); ++k) {
-      if (flexion[k] < 10 || flexion[k] > 89) continue;
-      EXPECT_NEAR(value[k], valueAtFlexion(d, band.name, flexion[k]), tolerance)
-          << band.name << " at " << flexion[k] << " deg";
-    }
-  }
+  expectAgreement(d, q, {{"flexion_servo_moment", 0, 0.05}}, 10, 89);
 }
 
 TEST(QuasiStatic, BadInputIsRejectedNotThrown) {
